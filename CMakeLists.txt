@@ -1,0 +1,110 @@
+cmake_minimum_required(VERSION 3.16)
+project(tsgflow VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(TSG_WERROR "Treat warnings as errors" OFF)
+option(TSG_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(TSG_BUILD_TESTS "Build the tests" ON)
+option(TSG_BUILD_BENCH "Build the benchmarks" OFF)
+option(TSG_OPENMP "Parallelise force loops with OpenMP" OFF)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+find_library(SUNDIALS_ARKODE sundials_arkode REQUIRED)
+find_library(SUNDIALS_CVODE sundials_cvode REQUIRED)
+find_library(SUNDIALS_NVEC sundials_nvecserial REQUIRED)
+find_library(SUNDIALS_DENSE sundials_sunlinsoldense REQUIRED)
+find_library(SUNDIALS_DENSEMAT sundials_sunmatrixdense REQUIRED)
+find_library(KLU_LIB klu REQUIRED)
+find_library(AMD_LIB amd REQUIRED)
+find_library(COLAMD_LIB colamd REQUIRED)
+find_library(BTF_LIB btf REQUIRED)
+find_library(SSCONFIG_LIB suitesparseconfig REQUIRED)
+find_library(BLAS_LIB openblas)
+find_path(KLU_INCLUDE klu.h PATH_SUFFIXES suitesparse REQUIRED)
+
+set(TSG_WARN -Wall -Wextra -Wpedantic -Wshadow -Wmissing-prototypes -Wstrict-prototypes)
+if(TSG_WERROR)
+  list(APPEND TSG_WARN -Werror)
+endif()
+set(TSG_SAN_FLAGS "")
+if(TSG_SANITIZE)
+  set(TSG_SAN_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${TSG_SAN_FLAGS})
+  add_link_options(${TSG_SAN_FLAGS})
+endif()
+
+# ---- the library: every .c under src/ ----
+file(GLOB_RECURSE TSG_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
+set(TSG_PRIVATE_LIBS PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::PLPLOT
+    ${SUNDIALS_ARKODE} ${SUNDIALS_CVODE} ${SUNDIALS_DENSE} ${SUNDIALS_DENSEMAT} ${SUNDIALS_NVEC}
+    ${KLU_LIB} ${AMD_LIB} ${COLAMD_LIB} ${BTF_LIB} ${SSCONFIG_LIB} m)
+if(BLAS_LIB)
+  list(APPEND TSG_PRIVATE_LIBS ${BLAS_LIB})
+endif()
+
+function(tsg_library name type)
+  add_library(${name} ${type} ${TSG_SOURCES})
+  target_include_directories(${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src ${KLU_INCLUDE})
+  target_compile_options(${name} PRIVATE ${TSG_WARN} -ffp-contract=off)
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  target_link_libraries(${name} PRIVATE ${TSG_PRIVATE_LIBS})
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME tsgflow)
+  if(TSG_OPENMP)
+    find_package(OpenMP REQUIRED)
+    target_link_libraries(${name} PRIVATE OpenMP::OpenMP_C)
+  endif()
+endfunction()
+
+tsg_library(tsgflow_static STATIC)
+tsg_library(tsgflow_shared SHARED)
+set_target_properties(tsgflow_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_compile_definitions(tsgflow_shared PRIVATE TSG_BUILD_SHARED)
+add_library(tsgflow::tsgflow ALIAS tsgflow_shared)
+
+# ---- command line ----
+file(GLOB TSG_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
+add_executable(tsgflow ${TSG_CLI_SOURCES})
+target_include_directories(tsgflow PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/cli)
+target_compile_options(tsgflow PRIVATE ${TSG_WARN})
+target_compile_definitions(tsgflow PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(tsgflow PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS})
+
+# ---- install ----
+install(TARGETS tsgflow_static tsgflow_shared EXPORT tsgflowTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS tsgflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/tsgflow.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tsgflowTargets NAMESPACE tsgflow:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsgflow)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/tsgflowConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsgflow)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsgflow)
+configure_file(cmake/tsgflow.pc.in ${CMAKE_CURRENT_BINARY_DIR}/tsgflow.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsgflow.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(TSG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TSG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,49 @@
+# tsgflow: the two commands are `make demo` and `make test`.
+BUILD   ?= build
+JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_FLAGS ?=
+ifeq ($(CI),true)
+CMAKE_FLAGS += -DTSG_WERROR=ON
+endif
+
+.PHONY: all deps build demo test test-sanitize bench memcheck fuzz format format-check clean
+
+all: build
+
+deps:
+	@bash scripts/setup-deps
+
+build: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+# The main job: the paper's numerical study, into out/paper/.
+demo: build
+	@$(BUILD)/tsgflow paper -o out/paper
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The same suite under AddressSanitizer + UBSan (second CI stage).
+test-sanitize: deps
+	@cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Debug -DTSG_SANITIZE=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build-san -j $(JOBS)
+	@cd build-san && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+
+bench: deps
+	@TSG_WITH_MUJOCO=1 bash scripts/setup-deps
+	@cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DTSG_BUILD_BENCH=ON >/dev/null
+	@cmake --build build-bench -j $(JOBS)
+	@bash bench/run.sh build-bench
+
+memcheck: build
+	@cd $(BUILD) && ctest -L quick -T memcheck --output-on-failure || (cat Testing/Temporary/MemoryChecker.*.log | head -50; exit 1)
+
+format:
+	@clang-format -i $$(git ls-files '*.c' '*.h')
+
+format-check:
+	@clang-format --dry-run -Werror $$(git ls-files '*.c' '*.h')
+
+clean:
+	rm -rf $(BUILD) build-san build-bench out

@@ -1,0 +1,71 @@
+/* tsgflow command line entry point: dispatch to subcommands. */
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "tsgflow.h"
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: tsgflow COMMAND [ARGS]\n"
+          "\n"
+          "Nonlinear dynamics of tensegrity structures in fluids (SI units).\n"
+          "\n"
+          "commands:\n"
+          "  check MODEL                 validate a model and print its sizes, tensions and\n"
+          "                              the static equilibrium residual of its initial state\n"
+          "  run MODEL [-o DIR] [...]    simulate; writes DIR/trajectory.csv, DIR/summary.json\n"
+          "  generate KIND [...]         write a model file (prism, tower, icosahedron, ...)\n"
+          "  paper [-o DIR]              run the paper's numerical study with figures\n"
+          "  plot DIR                    draw the figures of a run\n"
+          "\n"
+          "  tsgflow COMMAND --help      options of a command\n"
+          "  tsgflow --version           version\n"
+          "\n"
+          "exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 simulation failed\n");
+}
+
+int cli_exit_for(int status) {
+  switch (status) {
+  case TSG_OK:
+    return EXIT_OK;
+  case TSG_ERR_ARG:
+  case TSG_ERR_INPUT:
+  case TSG_ERR_IO:
+  case TSG_ERR_SINGULAR:
+  case TSG_ERR_TOO_LARGE:
+    return EXIT_USAGE;
+  case TSG_ERR_SOLVER:
+  case TSG_ERR_DIVERGED:
+  case TSG_ERR_INTERRUPTED:
+    return EXIT_SIMFAIL;
+  default:
+    return EXIT_INTERNAL;
+  }
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return EXIT_USAGE;
+  }
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+    usage(stdout);
+    return EXIT_OK;
+  }
+  if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
+    printf("tsgflow %s\n", tsg_version());
+    return EXIT_OK;
+  }
+  static const struct {
+    const char *name;
+    int (*fn)(int, char **);
+  } cmds[] = {{"check", cmd_check},   {"run", cmd_run},     {"generate", cmd_generate},
+              {"paper", cmd_paper},   {"plot", cmd_plot}};
+  for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
+    if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
+  fprintf(stderr, "tsgflow: unknown command '%s' (try tsgflow --help)\n", cmd);
+  return EXIT_USAGE;
+}

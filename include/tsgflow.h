@@ -1,0 +1,346 @@
+/// @file tsgflow.h
+/// @brief Public C API of tsgflow: nonlinear dynamics of tensegrity structures in fluids.
+///
+/// The library implements the vector-form dynamics of class-1 and class-k tensegrity
+/// structures of Chen, Chen, Majji and Skelton, "Tensegrity system dynamics in fluids"
+/// (see docs/ and the project's MODEL.md). All quantities are SI: metres, kilograms,
+/// seconds, newtons. Node numbers in this API are 1-based, as in the paper and in model
+/// files.
+///
+/// Conventions:
+/// - every entry point returns a ::tsg_status; the library never prints and never exits;
+/// - objects are opaque; whoever creates an object destroys it, and `destroy(&p)` sets
+///   `p` to NULL (a NULL handle is accepted and ignored);
+/// - creation parameters are plain structs filled by a `tsg_default_*()` function.
+#ifndef TSGFLOW_H
+#define TSGFLOW_H
+
+#include <stddef.h>
+
+#if defined(_WIN32) && defined(TSG_BUILD_SHARED)
+#define TSG_API __declspec(dllexport)
+#elif defined(__GNUC__) || defined(__clang__)
+#define TSG_API __attribute__((visibility("default")))
+#else
+#define TSG_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Library version as a string "MAJOR.MINOR.PATCH".
+#define TSG_VERSION_STRING "0.1.0"
+
+/// The one status table. X(name, value, message).
+#define TSG_STATUS_LIST(X)                                                             \
+  X(TSG_OK, 0, "ok")                                                                   \
+  X(TSG_ERR_ARG, 1, "invalid argument")                                                \
+  X(TSG_ERR_INPUT, 2, "invalid model")                                                 \
+  X(TSG_ERR_NOMEM, 3, "out of memory")                                                 \
+  X(TSG_ERR_IO, 4, "input/output error")                                               \
+  X(TSG_ERR_STATE, 5, "call not allowed in this state")                                \
+  X(TSG_ERR_SINGULAR, 6, "singular constraint system")                                 \
+  X(TSG_ERR_SOLVER, 7, "integrator failure")                                           \
+  X(TSG_ERR_DIVERGED, 8, "simulation diverged")                                        \
+  X(TSG_ERR_INTERRUPTED, 9, "interrupted")                                             \
+  X(TSG_ERR_TOO_LARGE, 10, "model too large")                                          \
+  X(TSG_ERR_INTERNAL, 11, "internal error")
+
+/// Status returned by every call.
+typedef enum {
+#define TSG_X_ENUM(name, value, msg) name = value,
+  TSG_STATUS_LIST(TSG_X_ENUM)
+#undef TSG_X_ENUM
+} tsg_status;
+
+/// Static message for a status (never NULL).
+TSG_API const char *tsg_status_string(tsg_status status);
+
+/// Library version string (never NULL).
+TSG_API const char *tsg_version(void);
+
+/* ------------------------------------------------------------------------------------ */
+/* Model definition                                                                     */
+/* ------------------------------------------------------------------------------------ */
+
+/// A tensegrity model: built by tsg_model_add_*() calls or loaded from a file, then
+/// finalised (validated). A finalised model is immutable and may be shared by several
+/// simulations.
+typedef struct tsg_model tsg_model;
+
+/// A bar (rigid rod): nodes are 1-based, nodes[0] is the bar's base.
+typedef struct {
+  int nodes[2];    ///< 1-based node numbers of the two ends
+  double mass;     ///< kg, > 0
+  double diameter; ///< m, > 0 (used by the fluid forces and buoyancy)
+} tsg_bar_def;
+
+/// How a string's rest length is given.
+typedef enum {
+  TSG_REST_LENGTH = 0,   ///< rest_value is the rest length l0 in m (> 0)
+  TSG_FORCE_DENSITY = 1, ///< rest_value is γ in N/m at the initial geometry: l0 = l (1 - γ/k)
+  TSG_PRESTRAIN = 2      ///< rest_value is the strain ε: l0 = l / (1 + ε)
+} tsg_rest_kind;
+
+/// A string (one-sided elastic cable).
+typedef struct {
+  int nodes[2];            ///< 1-based node numbers
+  double stiffness;        ///< k, N/m, > 0
+  double damping;          ///< µ, N·s/m, >= 0 (acts only while taut)
+  tsg_rest_kind rest_kind; ///< meaning of rest_value
+  double rest_value;       ///< see ::tsg_rest_kind
+  double strain_limit;     ///< run fails if (l - l0)/l0 exceeds it; <= 0: no limit
+} tsg_string_def;
+
+/// Constraint kinds.
+typedef enum {
+  TSG_FIX = 0, ///< node (or some of its coordinates) fixed in space
+  TSG_PIN = 1  ///< two bar ends joined by a universal joint
+} tsg_constraint_kind;
+
+/// Axes bits for TSG_FIX.
+enum { TSG_AXIS_X = 1, TSG_AXIS_Y = 2, TSG_AXIS_Z = 4, TSG_AXES_ALL = 7 };
+
+/// A constraint (eq. 43 and eq. 100-103 of the paper).
+typedef struct {
+  tsg_constraint_kind kind;
+  int nodes[2];    ///< FIX: nodes[0]; PIN: both (1-based)
+  unsigned axes;   ///< FIX: which coordinates are fixed (TSG_AXIS_* bits; 0 means all)
+  int has_at;      ///< FIX: nonzero if `at` is given; it must equal the initial position
+  double at[3];    ///< FIX: position, m
+  double friction; ///< joint friction η, N·m·s, >= 0 (eq. 49-50)
+} tsg_constraint_def;
+
+/// Ground: a frictionless spring-damper on every node below `height` (paper §6.3).
+typedef struct {
+  int enabled;      ///< nonzero to enable
+  double height;    ///< m (z of the ground plane)
+  double stiffness; ///< kg, N/m (default 3000)
+  double damping;   ///< cg, N·s/m (default 3)
+  int clamp;        ///< nonzero (default): normal force clamped >= 0; 0: Kelvin-Voigt
+} tsg_ground_def;
+
+/// Kinds of fluid velocity field u(x, t).
+typedef enum {
+  TSG_FLOW_UNIFORM = 0, ///< u = velocity
+  TSG_FLOW_SHEAR = 1,   ///< u = velocity * (z - shear_z0)/shear_h clipped to [0, 1] (beyond)
+  TSG_FLOW_WAVE = 2     ///< velocity + linear deep-water Airy wave along x (beyond)
+} tsg_flow_kind;
+
+/// Fluid surrounding the structure (paper §3). Disabled means vacuum.
+typedef struct {
+  int enabled;          ///< nonzero to enable
+  double density;       ///< ρ, kg/m³
+  double viscosity;     ///< µ, Pa·s (dynamic)
+  double velocity[3];   ///< uniform fluid velocity, m/s (the paper's inlet velocity)
+  double c_tangential;  ///< ct, Taylor friction coefficient (default 1)
+  double c_pressure;    ///< cp, pressure-drag coefficient (default 1)
+  double c_added_mass;  ///< ca, added-mass coefficient (default 1)
+  double c_coupling;    ///< coefficient of the mA (ω × vt) term (default +2, MODEL.md §2)
+  int buoyancy;         ///< beyond: nonzero adds ρ g V on each bar (default 0)
+  tsg_flow_kind flow;   ///< velocity field kind (default uniform)
+  double shear_z0;      ///< m, shear profile base
+  double shear_height;  ///< m, shear profile height
+  double wave_height;   ///< m, wave height H (crest to trough)
+  double wave_period;   ///< s
+  double wave_depth_z0; ///< m, z of the still water surface for the wave field
+} tsg_fluid_def;
+
+/// Integration methods.
+typedef enum {
+  TSG_METHOD_DP45 = 0,     ///< Dormand-Prince 5(4), explicit (ARKODE), the paper's ode45
+  TSG_METHOD_VERNER65 = 1, ///< Verner 6(5), explicit (ARKODE)
+  TSG_METHOD_FEHLBERG78 = 2, ///< Fehlberg 7(8), explicit (ARKODE)
+  TSG_METHOD_BDF = 3       ///< variable-order BDF (CVODE), for stiff models
+} tsg_method;
+
+/// Linear solvers for the constrained equations of motion (eq. 61).
+typedef enum {
+  TSG_SOLVER_AUTO = 0,  ///< closed form without constraints; dense LU for small, sparse else
+  TSG_SOLVER_LU = 1,    ///< A x = φ by an equilibrated, pivoted dense LU (LAPACK dgesvx)
+  TSG_SOLVER_PI = 2,    ///< the paper's Π = A Aᵀ (eq. 62-63), Cholesky
+  TSG_SOLVER_SPARSE = 3 ///< Schur complement P G Pᵀ with KLU (symbolic analysis once)
+} tsg_solver;
+
+/// Simulation options: filled by tsg_default_sim_options(), overridden by a model file's
+/// `simulation:` block (tsg_model_sim_options()) and by the caller.
+typedef struct {
+  double t_end;          ///< s, > 0 (default 5)
+  double output_dt;      ///< s, > 0 (default 0.01)
+  tsg_method method;     ///< default dp45
+  double rtol;           ///< relative tolerance (default 1e-8)
+  double atol;           ///< absolute tolerance (default 1e-10)
+  tsg_solver solver;     ///< default auto
+  int project;           ///< nonzero: project onto bar lengths after each step
+  long max_steps;        ///< per call of tsg_sim_advance (default 10^7)
+  double min_step;       ///< s, a step below this fails the run (default 1e-14)
+  double max_drift;      ///< m, a bar-length/constraint drift above this fails (default 1e-3)
+} tsg_sim_options;
+
+/// Default simulation options.
+TSG_API tsg_sim_options tsg_default_sim_options(void);
+/// Default bar (mass 1 kg, diameter 0.01 m, nodes 0: to be set).
+TSG_API tsg_bar_def tsg_default_bar(void);
+/// Default string (k 1000 N/m, no damping, rest length = initial length).
+TSG_API tsg_string_def tsg_default_string(void);
+/// Default constraint (fix all axes, no friction).
+TSG_API tsg_constraint_def tsg_default_constraint(void);
+/// Default ground (disabled; height 0, kg 3000 N/m, cg 3 N·s/m, clamped).
+TSG_API tsg_ground_def tsg_default_ground(void);
+/// Default fluid (disabled; water: ρ 1000, µ 1e-3, ct = cp = ca = 1, coupling 2).
+TSG_API tsg_fluid_def tsg_default_fluid(void);
+
+/// Create an empty model. @p out receives the handle (owned by the caller).
+TSG_API tsg_status tsg_model_create(tsg_model **out);
+/// Destroy a model and set *model to NULL.
+TSG_API void tsg_model_destroy(tsg_model **model);
+
+/// Add a node at @p xyz (m). @p id (may be NULL) receives its 1-based number.
+TSG_API tsg_status tsg_model_add_node(tsg_model *model, const double xyz[3], int *id);
+/// Add a bar.
+TSG_API tsg_status tsg_model_add_bar(tsg_model *model, const tsg_bar_def *bar);
+/// Add a string.
+TSG_API tsg_status tsg_model_add_string(tsg_model *model, const tsg_string_def *string);
+/// Add a constraint.
+TSG_API tsg_status tsg_model_add_constraint(tsg_model *model, const tsg_constraint_def *c);
+/// Add a constant external force @p force (N) at 1-based @p node.
+TSG_API tsg_status tsg_model_add_load(tsg_model *model, int node, const double force[3]);
+/// Set the initial velocity (m/s) of 1-based @p node (default zero).
+TSG_API tsg_status tsg_model_set_initial_velocity(tsg_model *model, int node,
+                                                  const double v[3]);
+/// Set gravity (m/s², default zero).
+TSG_API tsg_status tsg_model_set_gravity(tsg_model *model, const double g[3]);
+/// Set the ground.
+TSG_API tsg_status tsg_model_set_ground(tsg_model *model, const tsg_ground_def *ground);
+/// Set the fluid.
+TSG_API tsg_status tsg_model_set_fluid(tsg_model *model, const tsg_fluid_def *fluid);
+/// Set the simulation options stored with the model.
+TSG_API tsg_status tsg_model_set_sim_options(tsg_model *model, const tsg_sim_options *o);
+/// Simulation options stored with the model (defaults if none were set).
+TSG_API tsg_status tsg_model_sim_options(const tsg_model *model, tsg_sim_options *out);
+
+/// Validate the model and build its internal form (bar-end nodes, pins for shared
+/// nodes, constraint null space). On TSG_ERR_INPUT, tsg_model_error() says why and
+/// tsg_model_error_site() names the offending item. Idempotent once it succeeded.
+TSG_API tsg_status tsg_model_finalize(tsg_model *model);
+
+/// Kinds of items an error can point at.
+typedef enum {
+  TSG_ITEM_NONE = 0,
+  TSG_ITEM_NODE,
+  TSG_ITEM_BAR,
+  TSG_ITEM_STRING,
+  TSG_ITEM_CONSTRAINT,
+  TSG_ITEM_LOAD,
+  TSG_ITEM_VELOCITY,
+  TSG_ITEM_GRAVITY,
+  TSG_ITEM_GROUND,
+  TSG_ITEM_FLUID,
+  TSG_ITEM_SIMULATION
+} tsg_item_kind;
+
+/// Where the last validation error is: item kind, its 0-based index in the order of
+/// addition, and the field name ("nodes", "mass", ...; "" if the item as a whole).
+/// Pointers may be NULL. The field string is static.
+TSG_API tsg_status tsg_model_error_site(const tsg_model *model, tsg_item_kind *kind,
+                                        int *index, const char **field);
+/// Last error message of the model (never NULL; "" if none). Owned by the model.
+TSG_API const char *tsg_model_error(const tsg_model *model);
+
+/// Load a model from a YAML 1.2 or JSON file (format tsgflow/1, docs/model-format.md)
+/// and finalise it. On failure *out is NULL and @p err (may be NULL) receives one line
+/// "FILE:LINE:COL: error: message".
+TSG_API tsg_status tsg_model_load(const char *path, tsg_model **out, char *err,
+                                  size_t err_size);
+
+/// Model sizes after finalisation. Pointers may be NULL.
+typedef struct {
+  int nodes;           ///< nodes of the file / API (1-based numbering)
+  int bars;            ///< bars
+  int strings;         ///< strings
+  int constraints;     ///< constraints given (fix/pin items, not counting implicit pins)
+  int bar_end_nodes;   ///< 2 × bars
+  int constraint_rows; ///< rows of P, including the pins that join shared nodes
+  int dof;             ///< degrees of freedom = 5 × bars − constraint rows
+  int coordinates;     ///< reduced coordinates nc = 6 × bars − constraint rows
+} tsg_model_info;
+/// Sizes of a finalised model.
+TSG_API tsg_status tsg_model_get_info(const tsg_model *model, tsg_model_info *info);
+/// Initial positions of the model's nodes (3 × nodes doubles, m).
+TSG_API tsg_status tsg_model_get_nodes(const tsg_model *model, double *xyz);
+/// Rest length of each string (m), as derived at finalisation.
+TSG_API tsg_status tsg_model_get_rest_lengths(const tsg_model *model, double *l0);
+/// Topology for plotting: bar node pairs (2 × bars, 1-based) and string node pairs
+/// (2 × strings, 1-based). Pointers may be NULL.
+TSG_API tsg_status tsg_model_get_topology(const tsg_model *model, int *bar_nodes,
+                                          int *string_nodes);
+
+/* ------------------------------------------------------------------------------------ */
+/* Simulation                                                                           */
+/* ------------------------------------------------------------------------------------ */
+
+/// A running simulation of a finalised model (the model must outlive it).
+typedef struct tsg_sim tsg_sim;
+
+/// Energies (J) and accumulated work (J) of a state. Works are done *on* the structure
+/// since t = 0 and are negative for dissipation, so that
+/// kinetic + strings + gravity + ground + loads − (all works) is constant.
+typedef struct {
+  double kinetic;        ///< bars' own kinetic energy (translation + rotation)
+  double strings;        ///< elastic energy of taut strings
+  double gravity;        ///< −Σ mb g·r
+  double ground;         ///< ½ kg depth² of nodes below the ground
+  double loads;          ///< potential of the constant loads, −Σ f·x
+  double total;          ///< sum of the five above
+  double work_damping;   ///< work of string dampers
+  double work_fluid;     ///< work of all fluid forces (drag, added mass, buoyancy)
+  double work_ground;    ///< work of ground damping (and clamping)
+  double work_friction;  ///< work of joint friction
+} tsg_energy;
+
+/// Counters and measured errors of a simulation.
+typedef struct {
+  long steps;                   ///< integrator steps taken
+  long rhs_evals;               ///< right-hand-side evaluations
+  long failed_steps;            ///< rejected steps (error test or convergence)
+  double max_bar_length_error;  ///< m, largest |‖b‖ − l| seen at output times and steps
+  double max_constraint_error;  ///< m, largest |P n − d| seen
+  double first_ground_contact;  ///< s, first time a node was below the ground; < 0 if never
+  double last_step;             ///< s, last step size
+} tsg_stats;
+
+/// Create a simulation at t = 0 from the model's initial state. @p options may be NULL
+/// (the model's own options are used). Fails with TSG_ERR_SINGULAR when the constrained
+/// system cannot be solved (redundant constraints with the bar lengths).
+TSG_API tsg_status tsg_sim_create(const tsg_model *model, const tsg_sim_options *options,
+                                  tsg_sim **out);
+/// Destroy a simulation and set *sim to NULL.
+TSG_API void tsg_sim_destroy(tsg_sim **sim);
+/// Advance to time @p t (s, >= current time); the state at @p t is interpolated from
+/// the integrator's steps. On failure the simulation keeps the last good state and
+/// tsg_sim_error() says when and why (TSG_ERR_DIVERGED, TSG_ERR_SOLVER).
+TSG_API tsg_status tsg_sim_advance(tsg_sim *sim, double t);
+/// Current simulated time (s).
+TSG_API double tsg_sim_time(const tsg_sim *sim);
+/// Positions (m) and velocities (m/s) of the model's nodes, 3 × nodes each; either may
+/// be NULL.
+TSG_API tsg_status tsg_sim_get_state(const tsg_sim *sim, double *xyz, double *vel);
+/// Accelerations (m/s²) of the model's nodes at the current state, 3 × nodes.
+TSG_API tsg_status tsg_sim_get_accelerations(tsg_sim *sim, double *acc);
+/// Tension (N, >= 0) of each string at the current state.
+TSG_API tsg_status tsg_sim_get_tensions(tsg_sim *sim, double *tension);
+/// Energies and works at the current state.
+TSG_API tsg_status tsg_sim_get_energy(tsg_sim *sim, tsg_energy *energy);
+/// Counters and errors so far.
+TSG_API tsg_status tsg_sim_get_stats(const tsg_sim *sim, tsg_stats *stats);
+/// Last error message of the simulation (never NULL; "" if none).
+TSG_API const char *tsg_sim_error(const tsg_sim *sim);
+/// Request the simulation to stop at its next step (safe from a signal handler): the
+/// current or next tsg_sim_advance() returns TSG_ERR_INTERRUPTED with a consistent state.
+TSG_API void tsg_sim_interrupt(tsg_sim *sim);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* TSGFLOW_H */

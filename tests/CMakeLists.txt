@@ -1,0 +1,26 @@
+# Every tests/<module>/test_*.c is one ctest executable (named module_file), linked with
+# the static library and allowed to include private headers from src/.
+# Every tests/cli/*.sh is a ctest script run with the tsgflow binary and the source dir.
+file(GLOB_RECURSE TSG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.c)
+foreach(src ${TSG_TEST_SOURCES})
+  get_filename_component(dir ${src} DIRECTORY)
+  get_filename_component(mod ${dir} NAME)
+  get_filename_component(base ${src} NAME_WE)
+  set(name ${mod}_${base})
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${TSG_WARN})
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
+    TSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TSG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_link_libraries(${name} PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS})
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endforeach()
+
+file(GLOB TSG_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${TSG_CLI_TESTS})
+  get_filename_component(base ${script} NAME_WE)
+  add_test(NAME cli_${base}
+           COMMAND bash ${script} $<TARGET_FILE:tsgflow> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${base}.work)
+  set_tests_properties(cli_${base} PROPERTIES TIMEOUT 300)
+endforeach()
