@@ -254,6 +254,12 @@ TSG_API const char *tsg_model_error(const tsg_model *model);
 TSG_API tsg_status tsg_model_load(const char *path, tsg_model **out, char *err,
                                   size_t err_size);
 
+/// Write a model to @p path as a tsgflow/1 YAML file that tsg_model_load() reads back to
+/// the same model (strings keep the way their rest length was given). @p err (may be
+/// NULL) receives a one-line message on failure.
+TSG_API tsg_status tsg_model_save(const tsg_model *model, const char *path, char *err,
+                                  size_t err_size);
+
 /// Model sizes after finalisation. Pointers may be NULL.
 typedef struct {
   int nodes;           ///< nodes of the file / API (1-based numbering)
