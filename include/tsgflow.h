@@ -318,9 +318,10 @@ typedef struct {
 
 /// Create a simulation at t = 0 from the model's initial state. @p options may be NULL
 /// (the model's own options are used). Fails with TSG_ERR_SINGULAR when the constrained
-/// system cannot be solved (redundant constraints with the bar lengths).
+/// system cannot be solved (redundant constraints with the bar lengths). On failure
+/// @p err (may be NULL) receives a one-line message.
 TSG_API tsg_status tsg_sim_create(const tsg_model *model, const tsg_sim_options *options,
-                                  tsg_sim **out);
+                                  tsg_sim **out, char *err, size_t err_size);
 /// Destroy a simulation and set *sim to NULL.
 TSG_API void tsg_sim_destroy(tsg_sim **sim);
 /// Advance to time @p t (s, >= current time); the state at @p t is interpolated from

@@ -1,0 +1,76 @@
+/* Fluid forces on bars (paper §3; readings in MODEL.md §2).
+ *
+ * v = ṙ − u(r, t) is the velocity relative to the fluid; vt its part along the bar and
+ * vn = H v the normal part. Eq. 33-35:
+ *   fR = −cp (ρ/2) l d ‖vn‖ vn + c_c mA (ω × vt) − 2.7 ct l √(ρ µ d ‖vn‖) vt
+ *   τR = −(1/12) cp ρ d l³ ‖vn‖ ω
+ * with c_c = +2 by default (MODEL.md: sign from the physics, Lighthill's factor 2).
+ */
+#include "fluid/fluid.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/vec3.h"
+
+void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double x[3],
+                         double t, double u[3], double dudt[3]) {
+  memcpy(u, f->velocity, 3 * sizeof(double));
+  if (dudt) dudt[0] = dudt[1] = dudt[2] = 0;
+  switch (f->flow) {
+  case TSG_FLOW_UNIFORM:
+    break;
+  case TSG_FLOW_SHEAR: {
+    double s = (x[2] - f->shear_z0) / f->shear_height;
+    s = s < 0 ? 0 : s > 1 ? 1 : s;
+    v3_scale(f->velocity, s, u);
+    break;
+  }
+  case TSG_FLOW_WAVE: {
+    /* linear deep-water Airy wave travelling along +x: ω² = k g */
+    double gg = v3_norm(g);
+    if (!(gg > 0)) gg = 9.81;
+    double w = 2.0 * TSG_PI / f->wave_period, k = w * w / gg, a = 0.5 * f->wave_height;
+    double zr = x[2] - f->wave_depth_z0;
+    double decay = exp(k * (zr < 0 ? zr : 0)); /* above the still surface: no growth */
+    double ph = k * x[0] - w * t;
+    u[0] += a * w * decay * cos(ph);
+    u[2] += a * w * decay * sin(ph);
+    if (dudt) {
+      dudt[0] = a * w * w * decay * sin(ph);
+      dudt[2] = -a * w * w * decay * cos(ph);
+    }
+    break;
+  }
+  }
+}
+
+void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,
+                    const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
+  double u[3], dudt[3], v[3], vt[3], vn[3];
+  tsgi_fluid_velocity(f, g, in->r, t, u, dudt);
+  v3_sub(in->rd, u, v);
+  double s = v3_dot(in->b, v) * in->inv_l2;
+  v3_scale(in->b, s, vt);
+  v3_sub(v, vt, vn);
+  double vn_norm = v3_norm(vn);
+  const double rho = f->density, mu = f->viscosity, l = in->L, d = in->d;
+  /* pressure drag (eq. 28) */
+  v3_scale(vn, -f->c_pressure * 0.5 * rho * l * d * vn_norm, fR);
+  /* Taylor tangential friction (eq. 27) */
+  v3_axpy(-2.7 * f->c_tangential * l * sqrt(rho * mu * d * vn_norm), vt, fR);
+  /* added-mass coupling of axial sliding and rotation (eq. 28, MODEL.md §2) */
+  double wxvt[3];
+  v3_cross(in->omega, vt, wxvt);
+  v3_axpy(f->c_coupling * in->mA, wxvt, fR);
+  /* torque from pressure drag (eq. 29, acceleration-independent part) */
+  v3_scale(in->omega, -f->c_pressure * rho * d * l * l * l * vn_norm / 12.0, tauR);
+  const double volume = TSG_PI * 0.25 * d * d * l;
+  if (f->buoyancy) v3_axpy(-rho * volume, g, fR); /* beyond: ρ g V, up against gravity */
+  if (f->flow == TSG_FLOW_WAVE) {
+    /* beyond: inertia of an accelerating fluid, Froude-Krylov + added mass, normal part */
+    double an[3];
+    v3_perp(in->b, in->inv_l2, dudt, an);
+    v3_axpy(rho * volume + in->mA, an, fR);
+  }
+}

@@ -1,0 +1,115 @@
+/* Strings, constant forces, ground and joint friction (paper eq. 42-50, §6.3). */
+#include "forces/forces.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/vec3.h"
+
+/* Force density of a taut string, γ = k (1 − l0/l) (eq. 44), 0 when slack. */
+static double string_gamma(const tsg_model *m, int s, double l) {
+  return l > m->s_l0[s] ? m->s_k[s] * (1.0 - m->s_l0[s] / l) : 0.0;
+}
+
+double tsgi_string_tension(const tsg_model *m, int s, const double *n, const double *nd) {
+  int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
+  double sv[3], sd[3];
+  v3_sub(n + 3 * b, n + 3 * a, sv);
+  v3_sub(nd + 3 * b, nd + 3 * a, sd);
+  double l = v3_norm(sv);
+  if (!(l > m->s_l0[s])) return 0.0;
+  double t = string_gamma(m, s, l) * l + m->s_mu[s] * v3_dot(sd, sv) / l; /* eq. 46-48 */
+  return t > 0 ? t : 0.0;
+}
+
+void tsgi_nodal_forces(const tsg_model *m, const double *n, const double *nd, double *f,
+                       tsgi_power *pw) {
+  memcpy(f, m->w, sizeof(double) * (size_t)m->ncoord);
+  double p_damp = 0, p_ground = 0;
+  for (int s = 0; s < m->ns; s++) {
+    int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
+    double sv[3], sd[3];
+    v3_sub(n + 3 * b, n + 3 * a, sv);
+    double l2 = v3_dot(sv, sv), l = sqrt(l2);
+    if (!(l > m->s_l0[s])) continue; /* slack: no force, no damping */
+    v3_sub(nd + 3 * b, nd + 3 * a, sd);
+    double g = string_gamma(m, s, l);
+    double zeta = m->s_mu[s] * v3_dot(sd, sv) / l2; /* eq. 46-48 */
+    /* force on b: −(γ + ζ) s, on a the opposite (eq. 45) */
+    v3_axpy(-(g + zeta), sv, f + 3 * b);
+    v3_axpy(g + zeta, sv, f + 3 * a);
+    p_damp -= zeta * v3_dot(sd, sv);
+  }
+  if (m->ground.enabled) {
+    const tsg_ground_def *gr = &m->ground;
+    for (int fn = 0; fn < m->n_nodes; fn++) {
+      int s0 = m->fnode_start[fn], s1 = m->fnode_start[fn + 1];
+      int e = m->fnode_ends[s0];
+      double depth = n[3 * e + 2] - gr->height;
+      if (depth >= 0) continue;
+      double zd = nd[3 * e + 2];
+      double spring = -gr->stiffness * depth;
+      double fz = spring - gr->damping * zd;
+      if (gr->clamp && fz < 0) fz = 0; /* the ground pushes, never pulls */
+      p_ground += (fz - spring) * zd;
+      for (int p = s0; p < s1; p++) f[3 * m->fnode_ends[p] + 2] += fz / (double)(s1 - s0);
+    }
+  }
+  if (pw) {
+    pw->damping += p_damp;
+    pw->ground += p_ground;
+  }
+}
+
+void tsgi_friction_torques(const tsg_model *m, const double *omega, double *tau,
+                           tsgi_power *pw) {
+  double p = 0;
+  for (int k = 0; k < m->nfric; k++) {
+    const tsg_friction *fr = &m->fric[k];
+    double rel[3];
+    const double *wa = omega + 3 * fr->bar_a;
+    if (fr->bar_b >= 0) v3_sub(wa, omega + 3 * fr->bar_b, rel);
+    else memcpy(rel, wa, sizeof rel);
+    v3_axpy(-fr->eta, rel, tau + 3 * fr->bar_a);
+    if (fr->bar_b >= 0) v3_axpy(fr->eta, rel, tau + 3 * fr->bar_b);
+    p -= fr->eta * v3_dot(rel, rel);
+  }
+  if (pw) pw->friction += p;
+}
+
+void tsgi_potential_energy(const tsg_model *m, const double *n, double *strings,
+                           double *gravity, double *ground, double *loads) {
+  double es = 0, eg = 0, egr = 0, el = 0;
+  for (int s = 0; s < m->ns; s++) {
+    int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
+    double sv[3];
+    v3_sub(n + 3 * b, n + 3 * a, sv);
+    double l = v3_norm(sv), ext = l - m->s_l0[s];
+    if (ext > 0) es += 0.5 * m->s_k[s] * ext * ext;
+  }
+  for (int i = 0; i < m->nb; i++) {
+    double r[3];
+    v3_add(n + 6 * i, n + 6 * i + 3, r);
+    eg -= 0.5 * m->mb[i] * v3_dot(m->gravity, r);
+  }
+  for (int l = 0; l < m->n_loads; l++) {
+    int fn = m->load_node[l] - 1;
+    el -= v3_dot(m->load_force + 3 * l, n + 3 * m->fnode_ends[m->fnode_start[fn]]);
+  }
+  if (m->ground.enabled)
+    for (int fn = 0; fn < m->n_nodes; fn++) {
+      double depth = n[3 * m->fnode_ends[m->fnode_start[fn]] + 2] - m->ground.height;
+      if (depth < 0) egr += 0.5 * m->ground.stiffness * depth * depth;
+    }
+  *strings = es;
+  *gravity = eg;
+  *ground = egr;
+  *loads = el;
+}
+
+double tsgi_ground_clearance(const tsg_model *m, const double *n) {
+  if (!m->ground.enabled) return INFINITY;
+  double z = INFINITY;
+  for (int e = 0; e < 2 * m->nb; e++) z = fmin(z, n[3 * e + 2] - m->ground.height);
+  return z;
+}
