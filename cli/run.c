@@ -1,11 +1,371 @@
-/* tsgflow run: placeholder until implemented. */
+/* tsgflow run: simulate a model file, write trajectory.csv and summary.json. */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "cli_run.h"
+#include "io/output.h"
+#include "tsgflow.h"
+
+static tsg_sim *volatile active_sim;
+
+static void on_signal(int sig) {
+  (void)sig;
+  tsg_sim *s = active_sim;
+  if (s) tsg_sim_interrupt(s);
+}
+
+double cli_wall_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int cli_mkdir_p(const char *dir) {
+  char buf[4096];
+  if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf) return -1;
+  for (char *p = buf + 1; *p; p++)
+    if (*p == '/') {
+      *p = 0;
+      if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+  struct stat st;
+  return stat(buf, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}
+
+static int copy_file(const char *from, const char *to) {
+  FILE *a = fopen(from, "rb");
+  if (!a) return -1;
+  FILE *b = fopen(to, "wb");
+  if (!b) {
+    fclose(a);
+    return -1;
+  }
+  char buf[65536];
+  size_t k;
+  int bad = 0;
+  while ((k = fread(buf, 1, sizeof buf, a)) > 0)
+    if (fwrite(buf, 1, k, b) != k) bad = 1;
+  fclose(a);
+  if (fclose(b)) bad = 1;
+  return bad ? -1 : 0;
+}
+
+static void progress(double t, double t_end, double wall, int done) {
+  int width = 30, fill = (int)(width * (t / t_end) + 0.5);
+  if (fill > width) fill = width;
+  double eta = t > 0 ? wall * (t_end - t) / t : 0;
+  fprintf(stderr, "\r[");
+  for (int i = 0; i < width; i++) fputc(i < fill ? '#' : '.', stderr);
+  fprintf(stderr, "] %3.0f%%  t = %.3f / %.3f s  wall %.1f s  eta %.1f s ", 100.0 * t / t_end, t,
+          t_end, wall, eta);
+  if (done) fputc('\n', stderr);
+  fflush(stderr);
+}
+
+void cli_run_defaults(cli_run_args *a) {
+  memset(a, 0, sizeof *a);
+  a->t_end = a->rtol = a->atol = a->output_dt = NAN;
+  a->method = -1;
+  a->solver = -1;
+  a->project = -1;
+}
+
+int cli_run_model(const cli_run_args *a, cli_run_result *res) {
+  memset(res, 0, sizeof *res);
+  char err[1024];
+  tsg_model *m = NULL;
+  tsg_status st = tsg_model_load(a->model, &m, err, sizeof err);
+  if (st) {
+    fprintf(stderr, "%s\n", err);
+    return cli_exit_for(st);
+  }
+  tsg_sim_options o;
+  tsg_model_sim_options(m, &o);
+  if (!isnan(a->t_end)) o.t_end = a->t_end;
+  if (!isnan(a->rtol)) o.rtol = a->rtol;
+  if (!isnan(a->atol)) o.atol = a->atol;
+  if (!isnan(a->output_dt)) o.output_dt = a->output_dt;
+  if (a->method >= 0) o.method = (tsg_method)a->method;
+  if (a->solver >= 0) o.solver = (tsg_solver)a->solver;
+  if (a->project >= 0) o.project = a->project;
+  if (!(o.t_end > 0) || !(o.rtol > 0 && o.rtol < 1) || !(o.atol > 0) || !(o.output_dt > 0)) {
+    fprintf(stderr, "tsgflow run: t-end, rtol (< 1), atol and output-dt must be > 0\n");
+    tsg_model_destroy(&m);
+    return EXIT_USAGE;
+  }
+  tsg_model_info info;
+  tsg_model_get_info(m, &info);
+  /* outputs must be writable before the run starts */
+  char path[4096], csvpath[4096];
+  if (cli_mkdir_p(a->outdir)) {
+    fprintf(stderr, "%s: error: cannot create output directory: %s\n", a->outdir,
+            strerror(errno));
+    tsg_model_destroy(&m);
+    return EXIT_USAGE;
+  }
+  snprintf(csvpath, sizeof csvpath, "%s/trajectory.csv", a->outdir);
+  FILE *csv = fopen(csvpath, "w");
+  if (!csv) {
+    fprintf(stderr, "%s: error: cannot write: %s\n", csvpath, strerror(errno));
+    tsg_model_destroy(&m);
+    return EXIT_USAGE;
+  }
+  snprintf(path, sizeof path, "%s/model.yaml", a->outdir);
+  if (strcmp(a->model, path) && copy_file(a->model, path)) {
+    fprintf(stderr, "%s: error: cannot write a copy of the model\n", path);
+    fclose(csv);
+    tsg_model_destroy(&m);
+    return EXIT_USAGE;
+  }
+  tsg_sim *sim = NULL;
+  st = tsg_sim_create(m, &o, &sim, err, sizeof err);
+  if (st) {
+    fprintf(stderr, "%s: error: %s\n", a->model, err);
+    fclose(csv);
+    tsg_model_destroy(&m);
+    return cli_exit_for(st);
+  }
+  if (!a->quiet)
+    printf("tsgflow run: %s: %d bars, %d strings, %d nodes, %d constraint rows, %d dof; "
+           "%s, rtol %g, atol %g, to t = %g s\n",
+           a->model, info.bars, info.strings, info.nodes, info.constraint_rows, info.dof,
+           tsgi_method_name(o.method), o.rtol, o.atol, o.t_end);
+  fflush(stdout);
+  int N = info.nodes;
+  double *xyz = malloc(sizeof(double) * 3 * (size_t)N + 1);
+  double *vel = malloc(sizeof(double) * 3 * (size_t)N + 1);
+  double *ten = malloc(sizeof(double) * (size_t)info.strings + 1);
+  char *ever = calloc((size_t)info.strings + 1, 1);
+  int *slack = malloc(sizeof(int) * (size_t)info.strings + 1);
+  int *everl = malloc(sizeof(int) * (size_t)info.strings + 1);
+  if (!xyz || !vel || !ten || !ever || !slack || !everl) {
+    fprintf(stderr, "tsgflow run: out of memory\n");
+    exit(EXIT_INTERNAL);
+  }
+  tsgi_csv_header(csv, N);
+  tsgi_summary sum;
+  memset(&sum, 0, sizeof sum);
+  tsg_sim_get_energy(sim, &sum.e0);
+  active_sim = sim;
+  struct sigaction sa, old_int, old_term;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  int show = !a->quiet && !a->no_progress && isatty(2);
+  double w0 = cli_wall_now(), last_draw = w0;
+  long K = (long)floor(o.t_end / o.output_dt + 1e-9);
+  int extra = fabs((double)K * o.output_dt - o.t_end) > 1e-9 * o.t_end; /* t_end off grid */
+  tsg_status run_st = TSG_OK;
+  int rows = 0, drew = 0;
+  double t_done = 0;
+  for (long k = 0; k <= K + extra; k++) {
+    double t = k <= K ? (double)k * o.output_dt : o.t_end;
+    if (k == K && !extra) t = o.t_end;
+    run_st = tsg_sim_advance(sim, t);
+    if (run_st) break;
+    tsg_sim_get_state(sim, xyz, vel);
+    tsgi_csv_row(csv, t, N, xyz, vel);
+    fflush(csv);
+    rows++;
+    t_done = t;
+    tsg_sim_get_tensions(sim, ten);
+    for (int s = 0; s < info.strings; s++)
+      if (ten[s] == 0.0) ever[s] = 1;
+    double now = cli_wall_now();
+    if (show && now - w0 > 1.0 && now - last_draw > 0.1) {
+      progress(t, o.t_end, now - w0, 0);
+      last_draw = now;
+      drew = 1;
+    }
+  }
+  double wall = cli_wall_now() - w0;
+  if (drew) progress(t_done, o.t_end, wall, 1);
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
+  active_sim = NULL;
+  fclose(csv);
+  tsg_sim_get_energy(sim, &sum.e1);
+  tsg_sim_get_stats(sim, &sum.stats);
+  tsg_sim_get_tensions(sim, ten);
+  for (int s = 0; s < info.strings; s++) {
+    if (ten[s] == 0.0) slack[sum.n_slack++] = s + 1;
+    if (ever[s]) everl[sum.n_ever_slack++] = s + 1;
+  }
+  sum.slack = slack;
+  sum.ever_slack = everl;
+  sum.status = run_st == TSG_OK ? "ok" : run_st == TSG_ERR_INTERRUPTED ? "interrupted" : "failed";
+  sum.reason = run_st ? tsg_sim_error(sim) : NULL;
+  sum.model = a->model;
+  sum.method = tsgi_method_name(o.method);
+  sum.solver = tsgi_solver_name(o.solver);
+  sum.options = o;
+  sum.info = info;
+  sum.t_reached = t_done;
+  sum.wall_seconds = wall;
+  sum.rows = rows;
+  snprintf(path, sizeof path, "%s/summary.json", a->outdir);
+  int wrote = tsgi_summary_write(path, &sum) == 0;
+  res->wall_seconds = wall;
+  res->stats = sum.stats;
+  res->e0 = sum.e0;
+  res->e1 = sum.e1;
+  res->t_reached = t_done;
+  int code = EXIT_OK;
+  if (run_st) {
+    fprintf(stderr, "%s: error: simulation %s: %s\n", a->model,
+            run_st == TSG_ERR_INTERRUPTED ? "interrupted" : "failed", tsg_sim_error(sim));
+    fprintf(stderr, "%s: kept %d rows up to t = %g s in %s\n", a->model, rows, t_done, csvpath);
+    code = EXIT_SIMFAIL;
+  } else if (!a->quiet) {
+    printf("simulated %g s in %.3f s wall: %ld steps, %ld rhs evaluations\n", o.t_end, wall,
+           sum.stats.steps, sum.stats.rhs_evals);
+    printf("max bar-length error %.3g m, max constraint error %.3g m\n",
+           sum.stats.max_bar_length_error, sum.stats.max_constraint_error);
+    if (sum.stats.first_ground_contact >= 0)
+      printf("first ground contact at t = %.6f s\n", sum.stats.first_ground_contact);
+    double works = sum.e1.work_damping + sum.e1.work_fluid + sum.e1.work_ground +
+                   sum.e1.work_friction;
+    printf("energy: initial %.6g J, final %.6g J, dissipated by dampers %.3g J, fluid %.3g J, "
+           "ground %.3g J, friction %.3g J (balance error %.2g J)\n",
+           sum.e0.total, sum.e1.total, -sum.e1.work_damping, -sum.e1.work_fluid,
+           -sum.e1.work_ground, -sum.e1.work_friction, sum.e1.total - sum.e0.total - works);
+    printf("wrote %s (%d rows) and %s/summary.json\n", csvpath, rows, a->outdir);
+  }
+  if (!wrote) {
+    fprintf(stderr, "%s: error: cannot write summary.json\n", a->outdir);
+    if (!code) code = EXIT_INTERNAL;
+  }
+  free(xyz);
+  free(vel);
+  free(ten);
+  free(ever);
+  free(slack);
+  free(everl);
+  tsg_sim_destroy(&sim);
+  tsg_model_destroy(&m);
+  return code;
+}
+
+static void run_usage(FILE *f) {
+  fprintf(f, "usage: tsgflow run MODEL [options]\n"
+             "\n"
+             "Simulate MODEL (a tsgflow/1 YAML or JSON file) and write DIR/trajectory.csv\n"
+             "(positions and velocities of every node at each output time) and\n"
+             "DIR/summary.json (counters, errors, energies); DIR/model.yaml is a copy of MODEL.\n"
+             "Options override the model's `simulation:` block.\n"
+             "\n"
+             "  -o, --output DIR     output directory (default: out/<model name>)\n"
+             "  --t-end T            end time, s\n"
+             "  --output-dt DT       output interval, s\n"
+             "  --rtol R             relative tolerance\n"
+             "  --atol A             absolute tolerance (m and m/s)\n"
+             "  --method M           dp45 (default), verner65, fehlberg78, bdf\n"
+             "  --solver S           constraint solver: auto, lu, pi (the paper's), sparse\n"
+             "  --project            project onto the bar lengths after every step\n"
+             "  --quiet              print nothing but errors\n"
+             "  --no-progress        no progress bar\n"
+             "\n"
+             "exit status: 0 ok, 2 bad input or usage, 3 the simulation failed (the rows\n"
+             "written so far are kept and summary.json says why)\n");
+}
+
+static int parse_double(const char *opt, const char *v, double *out) {
+  char *end;
+  errno = 0;
+  double x = v ? strtod(v, &end) : 0;
+  if (!v || errno || end == v || *end || !isfinite(x)) {
+    fprintf(stderr, "tsgflow run: %s needs a number, got '%s'\n", opt, v ? v : "");
+    return -1;
+  }
+  *out = x;
+  return 0;
+}
 
 int cmd_run(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "tsgflow run: not implemented yet\n");
-  return EXIT_INTERNAL;
+  cli_run_args a;
+  cli_run_defaults(&a);
+  static char outbuf[4096];
+  for (int i = 1; i < argc; i++) {
+    const char *s = argv[i];
+    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
+      run_usage(stdout);
+      return EXIT_OK;
+    } else if (!strcmp(s, "-o") || !strcmp(s, "--output")) {
+      if (!v) {
+        fprintf(stderr, "tsgflow run: %s needs a directory\n", s);
+        return EXIT_USAGE;
+      }
+      a.outdir = v;
+      i++;
+    } else if (!strcmp(s, "--t-end")) {
+      if (parse_double(s, v, &a.t_end)) return EXIT_USAGE;
+      i++;
+    } else if (!strcmp(s, "--output-dt")) {
+      if (parse_double(s, v, &a.output_dt)) return EXIT_USAGE;
+      i++;
+    } else if (!strcmp(s, "--rtol")) {
+      if (parse_double(s, v, &a.rtol)) return EXIT_USAGE;
+      i++;
+    } else if (!strcmp(s, "--atol")) {
+      if (parse_double(s, v, &a.atol)) return EXIT_USAGE;
+      i++;
+    } else if (!strcmp(s, "--method")) {
+      tsg_method mm;
+      if (!v || tsgi_method_parse(v, &mm)) {
+        fprintf(stderr, "tsgflow run: unknown method '%s' (dp45, verner65, fehlberg78, bdf)\n",
+                v ? v : "");
+        return EXIT_USAGE;
+      }
+      a.method = (int)mm;
+      i++;
+    } else if (!strcmp(s, "--solver")) {
+      tsg_solver ss;
+      if (!v || tsgi_solver_parse(v, &ss)) {
+        fprintf(stderr, "tsgflow run: unknown solver '%s' (auto, lu, pi, sparse)\n", v ? v : "");
+        return EXIT_USAGE;
+      }
+      a.solver = (int)ss;
+      i++;
+    } else if (!strcmp(s, "--project")) {
+      a.project = 1;
+    } else if (!strcmp(s, "--quiet")) {
+      a.quiet = 1;
+    } else if (!strcmp(s, "--no-progress")) {
+      a.no_progress = 1;
+    } else if (s[0] == '-' && s[1]) {
+      fprintf(stderr, "tsgflow run: unknown option '%s' (try tsgflow run --help)\n", s);
+      return EXIT_USAGE;
+    } else if (!a.model) {
+      a.model = s;
+    } else {
+      fprintf(stderr, "tsgflow run: more than one model given ('%s')\n", s);
+      return EXIT_USAGE;
+    }
+  }
+  if (!a.model) {
+    run_usage(stderr);
+    return EXIT_USAGE;
+  }
+  if (!a.outdir) {
+    const char *base = strrchr(a.model, '/');
+    base = base ? base + 1 : a.model;
+    snprintf(outbuf, sizeof outbuf, "out/%s", base);
+    char *dot = strrchr(outbuf, '.');
+    if (dot && dot > outbuf + 4) *dot = 0;
+    a.outdir = outbuf;
+  }
+  cli_run_result r;
+  return cli_run_model(&a, &r);
 }
