@@ -1,11 +1,603 @@
-/* tsgflow paper: placeholder until implemented. */
+/* tsgflow paper: the numerical study of the paper (§6), with figures and REPORT.md.
+ *
+ * The six models are built by the prism generator (the same ones ship in examples/paper/),
+ * run one after the other, drawn, and measured. The measurements are computed from the
+ * trajectories; nothing is tuned to the paper's words. With --check the physics the study
+ * must show is asserted (the exit status is 1 when a check fails). */
+#include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "cli.h"
+#include "cli_run.h"
+#include "core/vec3.h"
+#include "dynamics/linearize.h"
+#include "io/output.h"
+#include "model/generators.h"
+#include "model/model_impl.h"
+#include "plots/results_csv.h"
+#include "plots/run_figures.h"
+#include "tsgflow.h"
+
+typedef struct {
+  const char *name;  /* directory and example file name */
+  const char *title; /* what it is */
+  int example;       /* 1, 2, 3 */
+  int water;
+  double flow;    /* m/s along x */
+  int landing;    /* Ex. 3 */
+  int partner;    /* index of the run it is compared with (-1: none) */
+} paper_case;
+
+static const paper_case cases[] = {
+    {"ex1_free_vacuum", "Ex. 1 free oscillation, no fluid", 1, 0, 0.0, 0, -1},
+    {"ex1_free_water", "Ex. 1 free oscillation in still water", 1, 1, 0.0, 0, 0},
+    {"ex2_water_still", "Ex. 2 water at rest", 2, 1, 0.0, 0, -1},
+    {"ex2_water_3ms", "Ex. 2 water at 3 m/s along x", 2, 1, 3.0, 0, 2},
+    {"ex3_landing_vacuum", "Ex. 3 landing from 1 m, no fluid", 3, 0, 0.0, 1, -1},
+    {"ex3_landing_water", "Ex. 3 landing from 1 m in water", 3, 1, 0.0, 1, 4},
+};
+#define NCASES (int)(sizeof cases / sizeof cases[0])
+
+/* The paper's prism (MODEL.md §5) for one case. */
+static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, size_t n) {
+  tsgi_prism_params p = tsgi_default_prism();
+  p.bars = 3;
+  p.radius_bottom = p.radius_top = 0.25;
+  p.height = 0.5;
+  p.twist_deg = 150.0;
+  p.c.bar_mass = 0.5;
+  p.c.bar_diameter = 0.04;
+  p.c.stiffness = 2000.0;
+  p.c.damping = 0.1;
+  p.c.water = c->water;
+  p.c.flow_velocity[0] = c->flow;
+  p.c.sim.t_end = 5.0;
+  p.c.sim.output_dt = 0.01;
+  const double g5 = 5.0 * sqrt(3.0);
+  p.gamma_bottom = p.gamma_top = g5;
+  if (c->landing) {
+    p.gamma_vertical = 15.0;
+    p.c.gravity = 9.81;
+    p.c.ground = 1;
+    p.c.lift = 1.0;
+  } else {
+    p.gamma_vertical = g5; /* "to induce motion": vertical strings under-tensioned */
+    p.fix_bottom = 1;
+  }
+  return tsgi_gen_prism(&p, out, err, n);
+}
+
+/* ---- measurements from a trajectory ------------------------------------------------ */
+
+typedef struct {
+  double period;       /* s, dominant period of the top nodes (NAN if none) */
+  double amp0;         /* m, largest deviation from the final position */
+  double decay_1pct;   /* s, time after which the deviation stays below 1 % (NAN: never) */
+  double drift_x;      /* m, mean x of nodes 4-6 at the end minus at the start */
+  double rebound;      /* m, highest the lowest node gets after the first contact */
+  double settled_top;  /* m, mean z of nodes 4-6 at the end */
+  double settled_low;  /* m, lowest node z at the end */
+  double max_bar_err;  /* m, from the trajectory */
+  int ever_slack[16];  /* strings slack at some output time */
+  int n_ever_slack;
+  int slack_end[16];
+  int n_slack_end;
+  const char *signal; /* which coordinate gave the period */
+} measures;
+
+/* The coordinate of nodes 4-6 with the largest spread, as a series. */
+static void pick_signal(const tsgi_trajectory *tr, double *s, const char **name) {
+  static const char *names[9] = {"x4", "y4", "z4", "x5", "y5", "z5", "x6", "y6", "z6"};
+  double best = -1;
+  int bi = 0;
+  for (int j = 0; j < 9; j++) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < tr->n_rows; k++) {
+      double v = tsgi_trajectory_pos(tr, k, 4 + j / 3)[j % 3];
+      lo = fmin(lo, v);
+      hi = fmax(hi, v);
+    }
+    if (hi - lo > best) best = hi - lo, bi = j;
+  }
+  for (int k = 0; k < tr->n_rows; k++) s[k] = tsgi_trajectory_pos(tr, k, 4 + bi / 3)[bi % 3];
+  *name = names[bi];
+}
+
+static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double contact,
+                        measures *out) {
+  memset(out, 0, sizeof *out);
+  const int K = tr->n_rows;
+  double *s = malloc(sizeof(double) * (size_t)K + 1);
+  if (!s || K < 2) {
+    free(s);
+    out->period = out->decay_1pct = NAN;
+    return;
+  }
+  pick_signal(tr, s, &out->signal);
+  /* period: up-crossings of the mean of the second half (the motion's centre) */
+  double mean = 0;
+  for (int k = K / 2; k < K; k++) mean += s[k];
+  mean /= (double)(K - K / 2);
+  double tfirst = NAN, tlast = NAN;
+  int ncross = 0;
+  for (int k = 1; k < K; k++)
+    if (s[k - 1] < mean && s[k] >= mean) {
+      double tc = tr->t[k - 1] + (tr->t[k] - tr->t[k - 1]) * (mean - s[k - 1]) / (s[k] - s[k - 1]);
+      if (!ncross) tfirst = tc;
+      tlast = tc;
+      ncross++;
+    }
+  out->period = ncross >= 3 ? (tlast - tfirst) / (ncross - 1) : NAN;
+  /* decay: deviation from the final value */
+  double fin = s[K - 1], a0 = 0;
+  for (int k = 0; k < K; k++) a0 = fmax(a0, fabs(s[k] - fin));
+  out->amp0 = a0;
+  out->decay_1pct = NAN;
+  for (int k = K - 1; k >= 0; k--)
+    if (fabs(s[k] - fin) > 0.01 * a0) {
+      out->decay_1pct = k < K - 1 - K / 10 ? tr->t[k + 1] : NAN; /* must settle well before the end */
+      break;
+    }
+  double x0 = 0, x1 = 0, ztop = 0;
+  for (int i = 4; i <= 6; i++) {
+    x0 += tsgi_trajectory_pos(tr, 0, i)[0] / 3;
+    x1 += tsgi_trajectory_pos(tr, K - 1, i)[0] / 3;
+    ztop += tsgi_trajectory_pos(tr, K - 1, i)[2] / 3;
+  }
+  out->drift_x = x1 - x0;
+  out->settled_top = ztop;
+  double low_end = INFINITY;
+  for (int i = 1; i <= tr->n_nodes; i++) low_end = fmin(low_end, tsgi_trajectory_pos(tr, K - 1, i)[2]);
+  out->settled_low = low_end;
+  out->rebound = NAN;
+  if (contact >= 0) {
+    /* after the first contact: the lowest node's highest point once it has left the
+       ground again */
+    double best = -INFINITY;
+    int left = 0;
+    for (int k = 0; k < K; k++) {
+      if (tr->t[k] <= contact + 0.05) continue;
+      double low = INFINITY;
+      for (int i = 1; i <= tr->n_nodes; i++) low = fmin(low, tsgi_trajectory_pos(tr, k, i)[2]);
+      if (low > 0) left = 1;
+      if (left) best = fmax(best, low);
+    }
+    out->rebound = left ? best : 0.0;
+  }
+  /* bar errors and slack strings from the trajectory */
+  int nb = m->n_bars, ns = m->n_strings;
+  double *l0 = malloc(sizeof(double) * (size_t)ns + 1);
+  if (l0) tsg_model_get_rest_lengths(m, l0);
+  char *ever = calloc((size_t)ns + 1, 1);
+  for (int k = 0; k < K && l0 && ever; k++) {
+    for (int b = 0; b < nb; b++) {
+      double d[3];
+      v3_sub(tsgi_trajectory_pos(tr, k, m->bars[b].nodes[1]),
+             tsgi_trajectory_pos(tr, k, m->bars[b].nodes[0]), d);
+      out->max_bar_err = fmax(out->max_bar_err, fabs(v3_norm(d) - m->L[b]));
+    }
+    for (int q = 0; q < ns; q++) {
+      double d[3];
+      v3_sub(tsgi_trajectory_pos(tr, k, m->strings[q].nodes[1]),
+             tsgi_trajectory_pos(tr, k, m->strings[q].nodes[0]), d);
+      int slack = v3_norm(d) <= l0[q];
+      if (slack) ever[q] = 1;
+      if (k == K - 1 && slack && out->n_slack_end < 16) out->slack_end[out->n_slack_end++] = q + 1;
+    }
+  }
+  for (int q = 0; q < ns && ever; q++)
+    if (ever[q] && out->n_ever_slack < 16) out->ever_slack[out->n_ever_slack++] = q + 1;
+  free(ever);
+  free(l0);
+  free(s);
+}
+
+/* ---- equilibrium and modes of Ex. 1 -------------------------------------------------- */
+
+/* Dynamic relaxation with kinetic damping: integrate, and whenever the kinetic energy
+ * passes a peak restart from the current positions at rest. */
+static tsg_status relax(const tsg_model *m, double *xyz_out, double *residual_ke) {
+  tsg_sim_options o = m->sim;
+  o.rtol = 1e-11;
+  o.atol = 1e-13;
+  o.t_end = 1e9;
+  o.project = 1;
+  tsg_sim *s = NULL;
+  char err[256];
+  tsg_status st = tsg_sim_create(m, &o, &s, err, sizeof err);
+  if (st) return st;
+  double prev = 0, t = 0, dt = 1e-3;
+  tsg_energy e;
+  for (int it = 0; it < 20000 && !st; it++) {
+    t += dt;
+    st = tsg_sim_advance(s, t);
+    if (st) break;
+    tsg_sim_get_energy(s, &e);
+    if (e.kinetic < prev) {
+      tsg_sim_get_state(s, xyz_out, NULL);
+      st = tsg_sim_set_state(s, xyz_out, NULL);
+      prev = 0;
+      if (e.kinetic < 1e-22) break;
+    } else {
+      prev = e.kinetic;
+    }
+  }
+  tsg_sim_get_state(s, xyz_out, NULL);
+  tsg_sim_get_energy(s, &e);
+  *residual_ke = e.kinetic;
+  tsg_sim_destroy(&s);
+  return st;
+}
+
+/* Frequencies (Hz) of the vacuum and water models at the vacuum model's equilibrium. */
+typedef struct {
+  int ok;
+  int n;
+  double f_vac[32], f_wat[32], z_vac[32], z_wat[32];
+  double eq_shift; /* m, largest node distance from the initial geometry to the equilibrium */
+} modal;
+
+static void equilibrium_modes(const tsg_model *vac, const tsg_model *wat, modal *md) {
+  memset(md, 0, sizeof *md);
+  int N = vac->n_nodes;
+  double *xyz = malloc(sizeof(double) * 3 * (size_t)N);
+  double *nfull = malloc(sizeof(double) * (size_t)vac->ncoord);
+  tsgi_mode *mv = malloc(sizeof(tsgi_mode) * (size_t)vac->nr + 1);
+  tsgi_mode *mw = malloc(sizeof(tsgi_mode) * (size_t)wat->nr + 1);
+  double ke = 0;
+  int cv = 0, cw = 0;
+  if (xyz && nfull && mv && mw && !relax(vac, xyz, &ke)) {
+    for (int i = 0; i < N; i++)
+      md->eq_shift = fmax(md->eq_shift, sqrt(pow(xyz[3 * i] - vac->node_xyz[3 * i], 2) +
+                                             pow(xyz[3 * i + 1] - vac->node_xyz[3 * i + 1], 2) +
+                                             pow(xyz[3 * i + 2] - vac->node_xyz[3 * i + 2], 2)));
+    for (int e = 0; e < 2 * vac->nb; e++)
+      memcpy(nfull + 3 * e, xyz + 3 * vac->end_file_node[e], 3 * sizeof(double));
+    if (!tsgi_modes(vac, nfull, mv, &cv) && !tsgi_modes(wat, nfull, mw, &cw) && cv == cw &&
+        cv > 0) {
+      md->ok = 1;
+      md->n = cv < 32 ? cv : 32;
+      for (int k = 0; k < md->n; k++) {
+        md->f_vac[k] = mv[k].freq_hz;
+        md->f_wat[k] = mw[k].freq_hz;
+        md->z_vac[k] = mv[k].damping;
+        md->z_wat[k] = mw[k].damping;
+      }
+    }
+  }
+  free(xyz);
+  free(nfull);
+  free(mv);
+  free(mw);
+}
+
+/* ---- the report --------------------------------------------------------------------- */
+
+typedef struct {
+  int passed, failed;
+  FILE *log;
+} checks;
+
+static void check(checks *c, int ok, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static void check(checks *c, int ok, const char *fmt, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  if (ok) c->passed++;
+  else c->failed++;
+  fprintf(c->log, "- %s %s\n", ok ? "**pass**" : "**FAIL**", buf);
+  fprintf(stderr, "%s %s\n", ok ? "ok  " : "FAIL", buf);
+}
+
+static void fmt_num(char *buf, size_t n, double v, const char *unit) {
+  if (isnan(v)) snprintf(buf, n, "—");
+  else snprintf(buf, n, "%.4g %s", v, unit);
+}
+
+static void fmt_list(char *buf, size_t n, const int *v, int k) {
+  size_t used = 0;
+  buf[0] = 0;
+  if (!k) snprintf(buf, n, "none");
+  for (int i = 0; i < k && used < n; i++)
+    used += (size_t)snprintf(buf + used, n - used, "%s%d", i ? ", " : "", v[i]);
+}
+
+static void paper_usage(FILE *f) {
+  fprintf(f, "usage: tsgflow paper [-o DIR] [--output-dt DT] [--check] [--no-plots]\n"
+             "\n"
+             "Run the numerical study of Chen, Chen, Majji & Skelton, 'Tensegrity system\n"
+             "dynamics in fluids' (§6): Ex. 1 free oscillation without and with water, Ex. 2\n"
+             "water at rest and at 3 m/s along x, Ex. 3 landing from 1 m without and with\n"
+             "water. Writes DIR/<run>/{model.yaml,trajectory.csv,summary.json,*.png} and\n"
+             "DIR/REPORT.md (default DIR: out/paper).\n"
+             "  --output-dt DT  output interval, s (default 0.01)\n"
+             "  --check         assert the physics the study must show; exit 1 if not\n"
+             "  --no-plots      skip the figures\n");
+}
 
 int cmd_paper(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "tsgflow paper: not implemented yet\n");
-  return EXIT_INTERNAL;
+  const char *dir = "out/paper";
+  double output_dt = NAN;
+  int do_check = 0, plots = 1;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+      paper_usage(stdout);
+      return EXIT_OK;
+    } else if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc) {
+      dir = argv[++i];
+    } else if (!strcmp(argv[i], "--output-dt") && i + 1 < argc) {
+      char *end;
+      output_dt = strtod(argv[++i], &end);
+      if (*end || !(output_dt > 0)) {
+        fprintf(stderr, "tsgflow paper: --output-dt needs a positive number\n");
+        return EXIT_USAGE;
+      }
+    } else if (!strcmp(argv[i], "--check")) {
+      do_check = 1;
+    } else if (!strcmp(argv[i], "--no-plots")) {
+      plots = 0;
+    } else {
+      fprintf(stderr, "tsgflow paper: unknown argument '%s' (try --help)\n", argv[i]);
+      return EXIT_USAGE;
+    }
+  }
+  if (cli_mkdir_p(dir)) {
+    fprintf(stderr, "%s: error: cannot create the output directory\n", dir);
+    return EXIT_USAGE;
+  }
+  double w_start = cli_wall_now();
+  tsg_model *models[NCASES] = {0};
+  tsgi_trajectory traj[NCASES];
+  cli_run_result res[NCASES];
+  measures meas[NCASES];
+  memset(traj, 0, sizeof traj);
+  int code = EXIT_OK;
+  char err[1024], path[4096], sub[4096];
+  for (int c = 0; c < NCASES && code == EXIT_OK; c++) {
+    snprintf(sub, sizeof sub, "%s/%s", dir, cases[c].name);
+    if (cli_mkdir_p(sub)) {
+      fprintf(stderr, "%s: error: cannot create directory\n", sub);
+      code = EXIT_USAGE;
+      break;
+    }
+    snprintf(path, sizeof path, "%s/model.yaml", sub);
+    tsgi_yaml_meta meta = {cases[c].name, cases[c].title};
+    if (paper_model(&cases[c], &models[c], err, sizeof err) ||
+        tsgi_model_save_yaml(models[c], &meta, path, err, sizeof err)) {
+      fprintf(stderr, "tsgflow paper: %s: %s\n", cases[c].name, err);
+      code = EXIT_INTERNAL;
+      break;
+    }
+    cli_run_args a;
+    cli_run_defaults(&a);
+    a.model = path;
+    a.outdir = sub;
+    a.output_dt = output_dt;
+    a.quiet = 1;
+    a.no_progress = 1;
+    fprintf(stderr, "tsgflow paper: [%d/%d] %s ... ", c + 1, NCASES, cases[c].title);
+    int rc = cli_run_model(&a, &res[c]);
+    fprintf(stderr, "%s, %.2f s wall\n", rc ? "FAILED" : "done", res[c].wall_seconds);
+    if (rc) {
+      code = rc;
+      break;
+    }
+    snprintf(path, sizeof path, "%s/trajectory.csv", sub);
+    if (tsgi_trajectory_read(path, &traj[c], err, sizeof err)) {
+      fprintf(stderr, "tsgflow paper: %s\n", err);
+      code = EXIT_INTERNAL;
+      break;
+    }
+    measure_run(models[c], &traj[c], res[c].stats.first_ground_contact, &meas[c]);
+  }
+  if (code == EXIT_OK && plots) {
+    for (int c = 0; c < NCASES; c++) {
+      snprintf(sub, sizeof sub, "%s/%s", dir, cases[c].name);
+      tsgi_run_plot req;
+      memset(&req, 0, sizeof req);
+      req.dir = sub;
+      req.run = &traj[c];
+      req.label = cases[c].title;
+      req.model = models[c];
+      if (cases[c].partner >= 0) {
+        req.compare = &traj[cases[c].partner];
+        req.label2 = cases[cases[c].partner].title;
+      }
+      tsgi_run_plot_result pr;
+      if (tsgi_plot_run(&req, &pr, err, sizeof err)) {
+        fprintf(stderr, "tsgflow paper: figures of %s: %s\n", cases[c].name, err);
+        code = EXIT_INTERNAL;
+      }
+    }
+  }
+  modal md;
+  memset(&md, 0, sizeof md);
+  if (code == EXIT_OK) equilibrium_modes(models[0], models[1], &md);
+  double wall_total = cli_wall_now() - w_start;
+  if (code == EXIT_OK) {
+    snprintf(path, sizeof path, "%s/REPORT.md", dir);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+      fprintf(stderr, "%s: error: cannot write\n", path);
+      code = EXIT_USAGE;
+    } else {
+      checks ck = {0, 0, f};
+      char b1[64], b2[64], b3[64], b4[128];
+      fprintf(f, "# The paper's numerical study, as tsgflow computes it\n\n");
+      fprintf(f, "Chen, Chen, Majji & Skelton, *Tensegrity system dynamics in fluids*, §6. "
+                 "The 3-bar prism of MODEL.md §5: radius 0.25 m, height 0.5 m, twist 150° "
+                 "(bar length %.4f m), bars 0.5 kg of diameter 0.04 m, strings k = 2000 N/m, "
+                 "µ = 0.1 N·s/m, water ρ = 1000 kg/m³, µ = 1.0e-3 Pa·s, ct = cp = ca = 1; "
+                 "dp45 (ode45's pair), rtol %g, atol %g, output every %g s. "
+                 "Whole study: %.2f s wall on this machine.\n\n",
+              models[0]->L[0], models[0]->sim.rtol, models[0]->sim.atol,
+              isnan(output_dt) ? models[0]->sim.output_dt : output_dt, wall_total);
+      fprintf(f, "Every figure lives beside its run: `coordinates.png`, `velocities.png` (nodes "
+                 "4, 5, 6), `bar_length_error.png`, `fixed_node_error.png`, `timelapse.png` "
+                 "(T = 0, 1, 2 s) and, for the second run of each pair, "
+                 "`overlay_coordinates.png` and `overlay_velocities.png`.\n\n");
+      fprintf(f, "## All runs\n\n| run | steps | rhs evals | wall (s) | max bar-length error "
+                 "(m) | max constraint error (m) | energy start → end (J) |\n"
+                 "|---|---|---|---|---|---|---|\n");
+      for (int c = 0; c < NCASES; c++)
+        fprintf(f, "| %s | %ld | %ld | %.3f | %.2e | %.2e | %.5g → %.5g |\n", cases[c].name,
+                res[c].stats.steps, res[c].stats.rhs_evals, res[c].wall_seconds,
+                res[c].stats.max_bar_length_error, res[c].stats.max_constraint_error,
+                res[c].e0.total, res[c].e1.total);
+      /* ---- Ex. 1 ---- */
+      const measures *v = &meas[0], *w = &meas[1];
+      fprintf(f, "\n## Example 1: free oscillation, nodes 1–3 fixed\n\n");
+      fprintf(f, "All nine strings start at γ = 5√3 N/m, so the vertical strings are "
+                 "under-tensioned with respect to self-equilibrium (γ_v = 15 N/m) and the top "
+                 "moves to a new equilibrium.\n\n");
+      fprintf(f, "| quantity | no fluid | in water | paper |\n|---|---|---|---|\n");
+      fmt_num(b1, sizeof b1, v->period, "s");
+      fmt_num(b2, sizeof b2, w->period, "s");
+      fprintf(f, "| dominant period (%s, %s) | %s | %s | not stated |\n", v->signal, w->signal,
+              b1, b2);
+      fprintf(f, "| amplitude (largest deviation from the final position) | %.3g mm | %.3g mm | "
+                 "not stated |\n",
+              1e3 * v->amp0, 1e3 * w->amp0);
+      fmt_num(b1, sizeof b1, v->decay_1pct, "s");
+      fmt_num(b2, sizeof b2, w->decay_1pct, "s");
+      fprintf(f, "| decay to 1 %% of the initial amplitude | %s | %s | \"quickly damped\" in "
+                 "water |\n",
+              isnan(v->decay_1pct) ? "not within 5 s" : b1,
+              isnan(w->decay_1pct) ? "not within 5 s" : b2);
+      fprintf(f, "| max bar-length error | %.2e m | %.2e m | Fig. 3 |\n",
+              res[0].stats.max_bar_length_error, res[1].stats.max_bar_length_error);
+      fprintf(f, "| max fixed-node error | %.2e m | %.2e m | Fig. 4 |\n\n",
+              res[0].stats.max_constraint_error, res[1].stats.max_constraint_error);
+      double ratio = w->period / v->period;
+      double pred = NAN, fv = NAN, fw = NAN;
+      int mode = -1;
+      if (md.ok && !isnan(v->period)) {
+        double best = INFINITY;
+        for (int k = 0; k < md.n; k++)
+          if (fabs(md.f_vac[k] - 1.0 / v->period) < best)
+            best = fabs(md.f_vac[k] - 1.0 / v->period), mode = k;
+        fv = md.f_vac[mode];
+        fw = md.f_wat[mode];
+        pred = fv / fw;
+      }
+      fprintf(f, "Period ratio water/vacuum: measured **%.4f**. Linearisation about the "
+                 "equilibrium (found by dynamic relaxation, %.3g mm from the initial "
+                 "geometry; modes from the Jacobian of the reduced equations):\n\n",
+              ratio, 1e3 * md.eq_shift);
+      if (md.ok) {
+        fprintf(f, "| mode | f no fluid (Hz) | ζ no fluid | f water (Hz) | ζ water | ratio |\n"
+                   "|---|---|---|---|---|---|\n");
+        for (int k = 0; k < md.n; k++)
+          fprintf(f, "| %d%s | %.4f | %.2e | %.4f | %.2e | %.4f |\n", k + 1,
+                  k == mode ? " (dominant)" : "", md.f_vac[k], md.z_vac[k], md.f_wat[k],
+                  md.z_wat[k], md.f_vac[k] / md.f_wat[k]);
+        fprintf(f, "\nThe dominant measured motion is mode %d: predicted ratio **%.4f**, "
+                   "measured %.4f (%.2f %% apart). Water lengthens the period only through the "
+                   "added mass; at rest the quadratic drag has no linear part.\n\n",
+                mode + 1, pred, ratio, 100 * fabs(ratio - pred) / pred);
+      }
+      fprintf(f, "The paper shows a free periodic oscillation without fluid and a fast decay "
+                 "in water. With its stated parameters the motion is sub-millimetre (%.3g mm), "
+                 "where the quadratic pressure drag ∝ ‖vn‖² is weak; the string dampers "
+                 "(µ = 0.1 N·s/m) act in both runs. tsgflow reports what the model gives.\n\n",
+              1e3 * v->amp0);
+      /* ---- Ex. 2 ---- */
+      const measures *s0 = &meas[2], *s3 = &meas[3];
+      char sl0[128], sl3[128], sle[128];
+      fmt_list(sl0, sizeof sl0, s0->ever_slack, s0->n_ever_slack);
+      fmt_list(sl3, sizeof sl3, s3->ever_slack, s3->n_ever_slack);
+      fmt_list(sle, sizeof sle, s3->slack_end, s3->n_slack_end);
+      fprintf(f, "## Example 2: water at rest and at 3 m/s along x\n\n");
+      fprintf(f, "| quantity | water at rest | 3 m/s along x | paper |\n|---|---|---|---|\n");
+      fprintf(f, "| x-drift of nodes 4–6 at 5 s | %.4g mm | %.4g mm | \"moves towards the "
+                 "x-direction\" |\n",
+              1e3 * s0->drift_x, 1e3 * s3->drift_x);
+      fmt_num(b1, sizeof b1, s0->decay_1pct, "s");
+      fmt_num(b2, sizeof b2, s3->decay_1pct, "s");
+      fprintf(f, "| settles to 1 %% | %s | %s | \"quickly damped\" |\n",
+              isnan(s0->decay_1pct) ? "not within 5 s" : b1,
+              isnan(s3->decay_1pct) ? "not within 5 s" : b2);
+      fprintf(f, "| strings slack at some time | %s | %s | not stated |\n", sl0, sl3);
+      fprintf(f, "| strings slack at 5 s | — | %s | |\n\n", sle);
+      fprintf(f, "Strings are numbered as in the model file: 1–3 bottom triangle, 4–6 top "
+                 "triangle, 7–9 vertical. The 3 m/s current pushes the bars downstream "
+                 "(drag ½ρcp d l ‖vn‖² ≈ %.0f N on a bar broadside), the top shifts along +x "
+                 "until the strings balance the drag, and strings on the upstream side "
+                 "unload.\n\n",
+              0.5 * 1000 * 0.04 * models[0]->L[0] * 9.0);
+      /* ---- Ex. 3 ---- */
+      const measures *lv = &meas[4], *lw = &meas[5];
+      double cv = res[4].stats.first_ground_contact, cw = res[5].stats.first_ground_contact;
+      fprintf(f, "## Example 3: landing from 1 m\n\n");
+      fprintf(f, "| quantity | no fluid | in water | paper |\n|---|---|---|---|\n");
+      fmt_num(b1, sizeof b1, cv, "s");
+      fmt_num(b2, sizeof b2, cw, "s");
+      fprintf(f, "| first ground contact | %s | %s | about 0.52 s / 0.84 s |\n", b1, b2);
+      fmt_num(b1, sizeof b1, lv->rebound, "m");
+      fmt_num(b2, sizeof b2, lw->rebound, "m");
+      fprintf(f, "| peak rebound of the lowest node | %s | %s | \"big bouncing\" / damped |\n",
+              b1, b2);
+      fprintf(f, "| settled height, mean z of nodes 4–6 at 5 s | %.4g m | %.4g m | |\n",
+              lv->settled_top, lw->settled_top);
+      fprintf(f, "| lowest node at 5 s | %.4g m | %.4g m | |\n\n", lv->settled_low,
+              lw->settled_low);
+      double tff = sqrt(2.0 / 9.81);
+      fprintf(f, "Free fall from 1 m takes √(2·1/9.81) = %.4f s. The prism starts in "
+                 "self-equilibrium and gravity acts uniformly on it, so without fluid it falls "
+                 "rigidly and its bottom nodes touch at %.4f s (%.2g ms from free fall). The "
+                 "paper's 0.52 s cannot come from a 1 m drop under 9.81 m/s² in vacuum; it "
+                 "would need a drop of %.2f m. In water the drag, the Taylor friction and the "
+                 "added mass (mA = ρπ(d/2)²l = %.3f kg per bar against mb = 0.5 kg) slow the "
+                 "fall: contact at %.4f s against the paper's 0.84 s. The paper's model, and "
+                 "this run, have no buoyancy: each bar displaces %.3f L, i.e. %.3f kg of "
+                 "water, so real bars of 0.5 kg would %s.\n\n",
+              tff, cv, 1e3 * fabs(cv - tff), 0.5 * 9.81 * 0.52 * 0.52, models[5]->mA[0], cw,
+              1e3 * TSG_PI * 0.02 * 0.02 * models[5]->L[0],
+              1000 * TSG_PI * 0.02 * 0.02 * models[5]->L[0],
+              1000 * TSG_PI * 0.02 * 0.02 * models[5]->L[0] > 0.5 ? "float" : "sink");
+      /* ---- checks ---- */
+      fprintf(f, "## Checks\n\n");
+      check(&ck, fabs(cv - tff) < 1e-3,
+            "Ex. 3 without fluid touches the ground at the free-fall time: %.5f s vs %.5f s "
+            "(within 1 ms)",
+            cv, tff);
+      check(&ck, cw > cv + 1e-3, "Ex. 3 in water touches later than without: %.4f s > %.4f s",
+            cw, cv);
+      check(&ck, !isnan(ratio) && ratio > 1.0,
+            "Ex. 1 period is longer in water than without fluid: ratio %.4f > 1", ratio);
+      check(&ck, !isnan(pred) && fabs(ratio - pred) < 0.02 * pred,
+            "Ex. 1 measured period ratio %.4f matches the linearisation's %.4f within 2 %%",
+            ratio, pred);
+      check(&ck, s3->drift_x > 0 && s3->drift_x > 10 * fabs(s0->drift_x),
+            "Ex. 2 at 3 m/s the top nodes drift along +x: %.4g mm (still water: %.3g mm)",
+            1e3 * s3->drift_x, 1e3 * s0->drift_x);
+      double worst = 0;
+      for (int c = 0; c < NCASES; c++)
+        worst = fmax(worst, fmax(res[c].stats.max_bar_length_error, meas[c].max_bar_err));
+      check(&ck, worst < 1e-6, "bar-length error below 1e-6 m in every run: %.2e m", worst);
+      fmt_num(b3, sizeof b3, fv, "Hz");
+      snprintf(b4, sizeof b4, "%s", b3);
+      (void)b4;
+      fprintf(f, "\n%d passed, %d failed\n", ck.passed, ck.failed);
+      fclose(f);
+      printf("tsgflow paper: %d runs, figures and %s in %.2f s wall; checks: %d passed, %d "
+             "failed\n",
+             NCASES, path, wall_total, ck.passed, ck.failed);
+      if (do_check && ck.failed) code = EXIT_INTERNAL;
+    }
+  }
+  for (int c = 0; c < NCASES; c++) {
+    tsgi_trajectory_free(&traj[c]);
+    tsg_model_destroy(&models[c]);
+  }
+  return code;
 }

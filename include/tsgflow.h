@@ -343,6 +343,11 @@ TSG_API tsg_status tsg_sim_get_energy(tsg_sim *sim, tsg_energy *energy);
 TSG_API tsg_status tsg_sim_get_stats(const tsg_sim *sim, tsg_stats *stats);
 /// Last error message of the simulation (never NULL; "" if none).
 TSG_API const char *tsg_sim_error(const tsg_sim *sim);
+/// Replace the state at the current time with node positions @p xyz (m) and velocities
+/// @p vel (m/s, NULL: zero), 3 × nodes each, e.g. for a controller or a restart. The
+/// positions must keep every bar length and constraint (within 1e-9 of the model's
+/// size); the integrator restarts from the new state.
+TSG_API tsg_status tsg_sim_set_state(tsg_sim *sim, const double *xyz, const double *vel);
 /// Request the simulation to stop at its next step (safe from a signal handler): the
 /// current or next tsg_sim_advance() returns TSG_ERR_INTERRUPTED with a consistent state.
 TSG_API void tsg_sim_interrupt(tsg_sim *sim);

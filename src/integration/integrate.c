@@ -544,3 +544,38 @@ tsg_status tsg_sim_get_stats(const tsg_sim *cs, tsg_stats *st) {
   st->last_step = s->last_h;
   return TSG_OK;
 }
+
+tsg_status tsg_sim_set_state(tsg_sim *s, const double *xyz, const double *vel) {
+  if (!s || !xyz) return TSG_ERR_ARG;
+  const tsg_model *m = s->m;
+  for (int e = 0; e < 2 * m->nb; e++) {
+    int f = m->end_file_node[e];
+    memcpy(s->n + 3 * e, xyz + 3 * f, 3 * sizeof(double));
+    if (vel) memcpy(s->nd + 3 * e, vel + 3 * f, 3 * sizeof(double));
+    else memset(s->nd + 3 * e, 0, 3 * sizeof(double));
+  }
+  for (int k = 0; k < 3 * m->n_nodes; k++)
+    if (!isfinite(xyz[k]) || (vel && !isfinite(vel[k]))) {
+      sim_fail(s, "tsg_sim_set_state: non-finite value");
+      return TSG_ERR_ARG;
+    }
+  int w;
+  double scale = 0;
+  for (int i = 0; i < m->nb; i++) scale = fmax(scale, m->L[i]);
+  double e = bar_drift(m, s->n, &w);
+  if (e > 1e-9 * scale) {
+    sim_fail(s, "tsg_sim_set_state: bar %d would change length by %.3g m", w + 1, e);
+    return TSG_ERR_ARG;
+  }
+  if (constraint_drift(m, s->n) > 1e-9 * scale) {
+    sim_fail(s, "tsg_sim_set_state: the positions violate the constraints");
+    return TSG_ERR_ARG;
+  }
+  double *y = N_VGetArrayPointer(s->y);
+  tsgi_reduce(m, s->n, y, 0);
+  tsgi_reduce(m, s->nd, y + m->nr, 1);
+  s->tn = s->t;
+  N_VScale(1.0, s->y, s->yout);
+  if (integrator_reset(s, s->t)) return TSG_ERR_SOLVER;
+  return TSG_OK;
+}

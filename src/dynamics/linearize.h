@@ -1,0 +1,21 @@
+/* Linearisation of the equations of motion about a state at rest, and modal analysis
+ * (MODEL.md §6, beyond the paper). */
+#ifndef TSG_LINEARIZE_H
+#define TSG_LINEARIZE_H
+
+#include "model/model_impl.h"
+
+/// One mode of the linearised first-order system ẏ = J y, y = [δnc; δṅc].
+typedef struct {
+  double freq_hz;    ///< damped natural frequency Im(λ)/2π
+  double omega_n;    ///< |λ|, rad/s
+  double damping;    ///< damping ratio −Re(λ)/|λ|
+} tsgi_mode;
+
+/// Modes of the model linearised at bar-end coordinates @p n (at rest) by central
+/// differences of the reduced accelerations. The zero eigenvalues of the bar-length
+/// directions (and rigid-body modes) are dropped. Modes with Im(λ) > 0 only, sorted by
+/// frequency. @p modes must hold model->nr entries; *count receives the number found.
+tsg_status tsgi_modes(const tsg_model *m, const double *n, tsgi_mode *modes, int *count);
+
+#endif
