@@ -98,6 +98,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfigVersio
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsgflow)
+# a relocatable pkg-config file: the prefix relative to where the .pc file is installed
+file(RELATIVE_PATH TSG_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(cmake/tsgflow.pc.in ${CMAKE_CURRENT_BINARY_DIR}/tsgflow.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsgflow.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

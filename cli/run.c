@@ -238,8 +238,8 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
                    sum.e1.work_friction;
     printf("energy: initial %.6g J, final %.6g J, dissipated by dampers %.3g J, fluid %.3g J, "
            "ground %.3g J, friction %.3g J (balance error %.2g J)\n",
-           sum.e0.total, sum.e1.total, -sum.e1.work_damping, -sum.e1.work_fluid,
-           -sum.e1.work_ground, -sum.e1.work_friction, sum.e1.total - sum.e0.total - works);
+           sum.e0.total, sum.e1.total, 0.0 - sum.e1.work_damping, 0.0 - sum.e1.work_fluid,
+           0.0 - sum.e1.work_ground, 0.0 - sum.e1.work_friction, sum.e1.total - sum.e0.total - works);
     printf("wrote %s (%d rows) and %s/summary.json\n", csvpath, rows, a->outdir);
   }
   if (!wrote) {

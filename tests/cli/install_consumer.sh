@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Install the library into a temporary prefix and build two tiny consumers against it:
+# one with CMake's find_package(tsgflow), one with pkg-config.
+bin=$1; src=$2; work=$3; pass=0; fail=0
+ok() { if "$@"; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $*"; fi; }
+build=$(dirname "$bin")
+rm -rf "$work"; mkdir -p "$work/consumer"
+cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"; ok test $? -eq 0
+ok test -f "$work/prefix/include/tsgflow.h"
+cat > "$work/consumer/main.c" <<'C'
+#include <stdio.h>
+#include <tsgflow.h>
+int main(void) {
+  tsg_model *m = NULL;
+  double a[3] = {0, 0, 0}, b[3] = {1, 0, 0};
+  if (tsg_model_create(&m)) return 1;
+  tsg_model_add_node(m, a, NULL);
+  tsg_model_add_node(m, b, NULL);
+  tsg_bar_def bar = tsg_default_bar();
+  bar.nodes[0] = 1;
+  bar.nodes[1] = 2;
+  tsg_model_add_bar(m, &bar);
+  int st = tsg_model_finalize(m);
+  printf("tsgflow %s: %s\n", tsg_version(), tsg_status_string(st));
+  tsg_model_destroy(&m);
+  return st;
+}
+C
+cat > "$work/consumer/CMakeLists.txt" <<'C'
+cmake_minimum_required(VERSION 3.16)
+project(consumer C)
+find_package(tsgflow REQUIRED)
+add_executable(consumer main.c)
+target_link_libraries(consumer PRIVATE tsgflow::tsgflow)
+C
+cmake -S "$work/consumer" -B "$work/consumer/build" -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/c.log" 2>&1 \
+  && cmake --build "$work/consumer/build" >> "$work/c.log" 2>&1; ok test $? -eq 0
+LD_LIBRARY_PATH="$work/prefix/lib:$work/prefix/lib/x86_64-linux-gnu" "$work/consumer/build/consumer" | grep -q "tsgflow .*: ok"; ok test $? -eq 0
+pc=$(find "$work/prefix" -name tsgflow.pc | head -1); ok test -n "$pc"
+PKG_CONFIG_PATH=$(dirname "$pc") cc "$work/consumer/main.c" -o "$work/consumer/pkg" \
+  $(PKG_CONFIG_PATH=$(dirname "$pc") pkg-config --cflags --libs tsgflow) 2>>"$work/c.log"; ok test $? -eq 0
+LD_LIBRARY_PATH=$(dirname "$(dirname "$pc")") "$work/consumer/pkg" | grep -q ": ok"; ok test $? -eq 0
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
