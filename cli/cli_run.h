@@ -10,6 +10,8 @@ typedef struct {
   double t_end, rtol, atol, output_dt; /* NAN: the model's own */
   int method, solver, project;         /* < 0: the model's own */
   int quiet, no_progress;
+  double checkpoint_every; /* simulated seconds between checkpoints; NAN or <= 0: none */
+  int resume;              /* nonzero: continue the run in outdir from its checkpoint */
 } cli_run_args;
 
 typedef struct {

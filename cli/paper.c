@@ -361,7 +361,7 @@ int cmd_paper(int argc, char **argv) {
   measures meas[NCASES];
   memset(traj, 0, sizeof traj);
   int code = EXIT_OK;
-  char err[1024], path[4096], sub[4096];
+  char err[1024], path[8192], sub[4096];
   for (int c = 0; c < NCASES && code == EXIT_OK; c++) {
     snprintf(sub, sizeof sub, "%s/%s", dir, cases[c].name);
     if (cli_mkdir_p(sub)) {
@@ -371,7 +371,7 @@ int cmd_paper(int argc, char **argv) {
     }
     snprintf(path, sizeof path, "%s/model.yaml", sub);
     tsgi_yaml_meta meta = {cases[c].name, cases[c].title};
-    if (paper_model(&cases[c], &models[c], err, sizeof err) ||
+    if (paper_model(&cases[c], &models[c], err, sizeof err) || tsg_model_finalize(models[c]) ||
         tsgi_model_save_yaml(models[c], &meta, path, err, sizeof err)) {
       fprintf(stderr, "tsgflow paper: %s: %s\n", cases[c].name, err);
       code = EXIT_INTERNAL;

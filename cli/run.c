@@ -78,6 +78,74 @@ void cli_run_defaults(cli_run_args *a) {
   a->method = -1;
   a->solver = -1;
   a->project = -1;
+  a->checkpoint_every = NAN;
+}
+
+/* The options of a run with checkpoints, kept beside the checkpoint so that --resume
+ * continues with the same ones: "key value" lines. */
+typedef struct {
+  tsg_sim_options o;
+  double every;
+  long row; /* index of the output row at the checkpoint time */
+} run_resume;
+
+static int write_resume(const char *dir, const run_resume *r, const char *ever, int ns) {
+  char path[4096], tmp[4200];
+  snprintf(path, sizeof path, "%s/checkpoint.opts", dir);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) return -1;
+  fprintf(f, "t_end %a\noutput_dt %a\nrtol %a\natol %a\nmethod %d\nsolver %d\nproject %d\n"
+             "max_steps %ld\nmin_step %a\nmax_drift %a\nevery %a\nrow %ld\never",
+          r->o.t_end, r->o.output_dt, r->o.rtol, r->o.atol, (int)r->o.method, (int)r->o.solver,
+          r->o.project, r->o.max_steps, r->o.min_step, r->o.max_drift, r->every, r->row);
+  for (int k = 0; k < ns; k++) fprintf(f, " %d", ever[k]);
+  fputc('\n', f);
+  int bad = ferror(f) != 0;
+  bad |= fflush(f) != 0;
+  bad |= fsync(fileno(f)) != 0;
+  bad |= fclose(f) != 0;
+  if (bad || rename(tmp, path)) return -1;
+  return 0;
+}
+
+static int read_resume(const char *dir, run_resume *r, char *ever, int ns) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/checkpoint.opts", dir);
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  int method = 0, solver = 0, ok;
+  ok = fscanf(f, " t_end %la output_dt %la rtol %la atol %la method %d solver %d project %d "
+                 "max_steps %ld min_step %la max_drift %la every %la row %ld ever",
+              &r->o.t_end, &r->o.output_dt, &r->o.rtol, &r->o.atol, &method, &solver,
+              &r->o.project, &r->o.max_steps, &r->o.min_step, &r->o.max_drift, &r->every,
+              &r->row) == 12;
+  for (int k = 0; k < ns && ok; k++) {
+    int v = 0;
+    ok = fscanf(f, "%d", &v) == 1;
+    ever[k] = (char)v;
+  }
+  fclose(f);
+  r->o.method = (tsg_method)method;
+  r->o.solver = (tsg_solver)solver;
+  return ok ? 0 : -1;
+}
+
+/* Keep the header and the first @p rows rows of a CSV file; reopen it for appending. */
+static FILE *truncate_rows(const char *path, long rows) {
+  FILE *f = fopen(path, "r+");
+  if (!f) return NULL;
+  long lines = 0, pos = 0;
+  int c;
+  while (lines < rows + 1 && (c = fgetc(f)) != EOF) {
+    pos++;
+    if (c == '\n') lines++;
+  }
+  if (lines < rows + 1 || ftruncate(fileno(f), pos) || fseek(f, pos, SEEK_SET)) {
+    fclose(f);
+    return NULL;
+  }
+  return f;
 }
 
 int cli_run_model(const cli_run_args *a, cli_run_result *res) {
@@ -105,6 +173,25 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   }
   tsg_model_info info;
   tsg_model_get_info(m, &info);
+  char *ever = calloc((size_t)info.strings + 1, 1);
+  run_resume rr;
+  memset(&rr, 0, sizeof rr);
+  rr.every = a->checkpoint_every > 0 ? a->checkpoint_every : 0;
+  if (!ever) {
+    tsg_model_destroy(&m);
+    return EXIT_INTERNAL;
+  }
+  if (a->resume) {
+    rr.o = o;
+    if (read_resume(a->outdir, &rr, ever, info.strings)) {
+      fprintf(stderr, "%s: error: no usable checkpoint to resume from (checkpoint.opts)\n",
+              a->outdir);
+      free(ever);
+      tsg_model_destroy(&m);
+      return EXIT_USAGE;
+    }
+    o = rr.o;
+  }
   /* outputs must be writable before the run starts */
   char path[4096], csvpath[4096];
   if (cli_mkdir_p(a->outdir)) {
@@ -114,9 +201,12 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     return EXIT_USAGE;
   }
   snprintf(csvpath, sizeof csvpath, "%s/trajectory.csv", a->outdir);
-  FILE *csv = fopen(csvpath, "w");
+  FILE *csv = a->resume ? truncate_rows(csvpath, rr.row + 1) : fopen(csvpath, "w");
   if (!csv) {
-    fprintf(stderr, "%s: error: cannot write: %s\n", csvpath, strerror(errno));
+    fprintf(stderr, "%s: error: cannot %s: %s\n", csvpath,
+            a->resume ? "find the rows up to the checkpoint in" : "write",
+            errno ? strerror(errno) : "too few rows");
+    free(ever);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
   }
@@ -124,6 +214,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   if (strcmp(a->model, path) && copy_file(a->model, path)) {
     fprintf(stderr, "%s: error: cannot write a copy of the model\n", path);
     fclose(csv);
+    free(ever);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
   }
@@ -132,8 +223,22 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   if (st) {
     fprintf(stderr, "%s: error: %s\n", a->model, err);
     fclose(csv);
+    free(ever);
     tsg_model_destroy(&m);
     return cli_exit_for(st);
+  }
+  tsgi_summary sum;
+  memset(&sum, 0, sizeof sum);
+  tsg_sim_get_energy(sim, &sum.e0); /* at t = 0, also when resuming */
+  char ckpt[4096];
+  snprintf(ckpt, sizeof ckpt, "%s/checkpoint", a->outdir);
+  if (a->resume && tsg_sim_restore(sim, ckpt)) {
+    fprintf(stderr, "%s: error: %s\n", ckpt, tsg_sim_error(sim));
+    fclose(csv);
+    free(ever);
+    tsg_sim_destroy(&sim);
+    tsg_model_destroy(&m);
+    return EXIT_USAGE;
   }
   if (!a->quiet)
     printf("tsgflow run: %s: %d bars, %d strings, %d nodes, %d constraint rows, %d dof; "
@@ -145,17 +250,13 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   double *xyz = malloc(sizeof(double) * 3 * (size_t)N + 1);
   double *vel = malloc(sizeof(double) * 3 * (size_t)N + 1);
   double *ten = malloc(sizeof(double) * (size_t)info.strings + 1);
-  char *ever = calloc((size_t)info.strings + 1, 1);
   int *slack = malloc(sizeof(int) * (size_t)info.strings + 1);
   int *everl = malloc(sizeof(int) * (size_t)info.strings + 1);
-  if (!xyz || !vel || !ten || !ever || !slack || !everl) {
+  if (!xyz || !vel || !ten || !slack || !everl) {
     fprintf(stderr, "tsgflow run: out of memory\n");
     exit(EXIT_INTERNAL);
   }
-  tsgi_csv_header(csv, N);
-  tsgi_summary sum;
-  memset(&sum, 0, sizeof sum);
-  tsg_sim_get_energy(sim, &sum.e0);
+  if (!a->resume) tsgi_csv_header(csv, N);
   active_sim = sim;
   struct sigaction sa, old_int, old_term;
   memset(&sa, 0, sizeof sa);
@@ -167,9 +268,11 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   long K = (long)floor(o.t_end / o.output_dt + 1e-9);
   int extra = fabs((double)K * o.output_dt - o.t_end) > 1e-9 * o.t_end; /* t_end off grid */
   tsg_status run_st = TSG_OK;
-  int rows = 0, drew = 0;
-  double t_done = 0;
-  for (long k = 0; k <= K + extra; k++) {
+  long k0 = a->resume ? rr.row + 1 : 0;
+  int rows = (int)k0, drew = 0;
+  double t_done = a->resume ? tsg_sim_time(sim) : 0;
+  double next_ckpt = t_done + rr.every;
+  for (long k = k0; k <= K + extra; k++) {
     double t = k <= K ? (double)k * o.output_dt : o.t_end;
     if (k == K && !extra) t = o.t_end;
     run_st = tsg_sim_advance(sim, t);
@@ -182,6 +285,16 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     tsg_sim_get_tensions(sim, ten);
     for (int s = 0; s < info.strings; s++)
       if (ten[s] == 0.0) ever[s] = 1;
+    if (rr.every > 0 && t >= next_ckpt - 1e-9 * o.output_dt && k < K + extra) {
+      rr.o = o;
+      rr.row = k;
+      if (write_resume(a->outdir, &rr, ever, info.strings) || tsg_sim_save(sim, ckpt)) {
+        fprintf(stderr, "%s: error: cannot write the checkpoint\n", a->outdir);
+        run_st = TSG_ERR_IO;
+        break;
+      }
+      next_ckpt += rr.every;
+    }
     double now = cli_wall_now();
     if (show && now - w0 > 1.0 && now - last_draw > 0.1) {
       progress(t, o.t_end, now - w0, 0);
@@ -195,6 +308,14 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   sigaction(SIGTERM, &old_term, NULL);
   active_sim = NULL;
   fclose(csv);
+  if (run_st == TSG_ERR_INTERRUPTED && rows > 0) {
+    /* stop cleanly: a checkpoint at the last row written */
+    rr.o = o;
+    rr.row = rows - 1;
+    if (!write_resume(a->outdir, &rr, ever, info.strings) && !tsg_sim_save(sim, ckpt))
+      fprintf(stderr, "%s: checkpoint written at t = %g s; continue with tsgflow run --resume %s\n",
+              a->model, t_done, a->outdir);
+  }
   tsg_sim_get_energy(sim, &sum.e1);
   tsg_sim_get_stats(sim, &sum.stats);
   tsg_sim_get_tensions(sim, ten);
@@ -222,7 +343,9 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   res->e1 = sum.e1;
   res->t_reached = t_done;
   int code = EXIT_OK;
-  if (run_st) {
+  if (run_st == TSG_ERR_IO) {
+    code = EXIT_USAGE;
+  } else if (run_st) {
     fprintf(stderr, "%s: error: simulation %s: %s\n", a->model,
             run_st == TSG_ERR_INTERRUPTED ? "interrupted" : "failed", tsg_sim_error(sim));
     fprintf(stderr, "%s: kept %d rows up to t = %g s in %s\n", a->model, rows, t_done, csvpath);
@@ -273,11 +396,18 @@ static void run_usage(FILE *f) {
              "  --method M           dp45 (default), verner65, fehlberg78, bdf\n"
              "  --solver S           constraint solver: auto, lu, pi (the paper's), sparse\n"
              "  --project            project onto the bar lengths after every step\n"
+             "  --checkpoint-every S write DIR/checkpoint every S simulated seconds (the\n"
+             "                       integrator restarts there, so a resumed run is identical)\n"
+             "  --resume DIR         continue the run in DIR from its last checkpoint,\n"
+             "                       appending to its trajectory.csv\n"
              "  --quiet              print nothing but errors\n"
              "  --no-progress        no progress bar\n"
              "\n"
-             "exit status: 0 ok, 2 bad input or usage, 3 the simulation failed (the rows\n"
-             "written so far are kept and summary.json says why)\n");
+             "SIGINT/SIGTERM stop the run cleanly: outputs are flushed and a checkpoint is\n"
+             "written at the last output row.\n"
+             "\n"
+             "exit status: 0 ok, 2 bad input or usage, 3 the simulation failed or was\n"
+             "interrupted (the rows written so far are kept and summary.json says why)\n");
 }
 
 static int parse_double(const char *opt, const char *v, double *out) {
@@ -342,6 +472,21 @@ int cmd_run(int argc, char **argv) {
       a.project = 1;
     } else if (!strcmp(s, "--quiet")) {
       a.quiet = 1;
+    } else if (!strcmp(s, "--checkpoint-every")) {
+      if (parse_double(s, v, &a.checkpoint_every)) return EXIT_USAGE;
+      if (!(a.checkpoint_every > 0)) {
+        fprintf(stderr, "tsgflow run: --checkpoint-every needs a positive time in s\n");
+        return EXIT_USAGE;
+      }
+      i++;
+    } else if (!strcmp(s, "--resume")) {
+      if (!v) {
+        fprintf(stderr, "tsgflow run: --resume needs the directory of the run\n");
+        return EXIT_USAGE;
+      }
+      a.resume = 1;
+      a.outdir = v;
+      i++;
     } else if (!strcmp(s, "--no-progress")) {
       a.no_progress = 1;
     } else if (s[0] == '-' && s[1]) {
@@ -353,6 +498,16 @@ int cmd_run(int argc, char **argv) {
       fprintf(stderr, "tsgflow run: more than one model given ('%s')\n", s);
       return EXIT_USAGE;
     }
+  }
+  if (a.resume) {
+    if (a.model) {
+      fprintf(stderr, "tsgflow run: --resume takes the run's directory, not a model\n");
+      return EXIT_USAGE;
+    }
+    snprintf(outbuf, sizeof outbuf, "%s/model.yaml", a.outdir);
+    a.model = outbuf;
+    cli_run_result r;
+    return cli_run_model(&a, &r);
   }
   if (!a.model) {
     run_usage(stderr);

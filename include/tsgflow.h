@@ -348,6 +348,16 @@ TSG_API const char *tsg_sim_error(const tsg_sim *sim);
 /// positions must keep every bar length and constraint (within 1e-9 of the model's
 /// size); the integrator restarts from the new state.
 TSG_API tsg_status tsg_sim_set_state(tsg_sim *sim, const double *xyz, const double *vel);
+/// Save the state at the current (output) time to @p path, atomically (temporary file,
+/// fsync, rename), and restart the integrator from exactly that saved state, so that a
+/// run resumed from the file with tsg_sim_restore() continues bit for bit as this one.
+TSG_API tsg_status tsg_sim_save(tsg_sim *sim, const char *path);
+/// Restore a state saved by tsg_sim_save() into a simulation created from the same model
+/// and options. TSG_ERR_INPUT if the file does not belong to this model.
+TSG_API tsg_status tsg_sim_restore(tsg_sim *sim, const char *path);
+/// Constraint forces tc (N) of the current state, one per row of P (eq. 42, 61);
+/// @p n receives the number of rows (tc may be NULL to ask for it).
+TSG_API tsg_status tsg_sim_get_constraint_forces(tsg_sim *sim, double *tc, int *n);
 /// Request the simulation to stop at its next step (safe from a signal handler): the
 /// current or next tsg_sim_advance() returns TSG_ERR_INTERRUPTED with a consistent state.
 TSG_API void tsg_sim_interrupt(tsg_sim *sim);

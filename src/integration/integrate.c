@@ -2,7 +2,7 @@
  *
  * Design note. The state is y = [nc; ṅc; W], nc the reduced coordinates of eq. 59 and
  * W four accumulated works (string damping, fluid, ground, friction) for the energy
- * audit; the works get a huge absolute tolerance so they never steer the step size.
+ * audit, integrated under error control with an absolute tolerance in joules.
  * The integrator runs in one-step mode: after every step the state is checked (finite,
  * bar-length and constraint drift, string strain limits, step-size floor), optionally
  * projected back onto the bar lengths, and outputs are interpolated with the
@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -54,7 +55,13 @@ static int rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
   double *yd = N_VGetArrayPointer(ydv);
   const int nr = m->nr;
   for (int k = 0; k < 2 * nr; k++)
-    if (!isfinite(y[k])) return 1;
+    if (!isfinite(y[k])) {
+      int c = m->class_coords[m->class_start[k % nr]];
+      s->rhs_status = TSG_ERR_DIVERGED;
+      s->bad_node = m->end_file_node[c / 3] + 1;
+      s->bad_time = t;
+      return -1;
+    }
   tsgi_expand(m, y, s->n, 0);
   tsgi_expand(m, y + nr, s->nd, 1);
   memcpy(yd, y + nr, sizeof(double) * (size_t)nr);
@@ -64,6 +71,14 @@ static int rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
     s->rhs_status = st;
     return -1;
   }
+  for (int k = 0; k < nr; k++)
+    if (!isfinite(yd[nr + k])) {
+      int c = m->class_coords[m->class_start[k]];
+      s->rhs_status = TSG_ERR_DIVERGED;
+      s->bad_node = m->end_file_node[c / 3] + 1;
+      s->bad_time = t;
+      return -1;
+    }
   tsgi_power p = tsgi_dyn_power(s->dyn);
   yd[2 * nr + 0] = p.damping;
   yd[2 * nr + 1] = p.fluid;
@@ -88,7 +103,12 @@ static tsg_status integrator_init(tsg_sim *s, double t0) {
   N_Vector atol = N_VNew_Serial(ny, s->ctx);
   if (!atol) return TSG_ERR_NOMEM;
   double *a = N_VGetArrayPointer(atol);
-  for (int k = 0; k < ny; k++) a[k] = k < 2 * s->m->nr ? s->o.atol : 1e30;
+  /* works: a tolerance in joules, atol (m) times a force scale (1 N plus the constant
+     loads), so that kinks in their integrands (a node leaving a clamped ground) are
+     resolved too; a slack string must not change it */
+  double fscale = 1.0;
+  for (int c = 0; c < s->m->ncoord; c++) fscale += fabs(s->m->w[c]);
+  for (int k = 0; k < ny; k++) a[k] = k < 2 * s->m->nr ? s->o.atol : s->o.atol * fscale;
   int flag = 0;
   if (is_erk(s)) {
     s->mem = ERKStepCreate(rhs, t0, s->y, s->ctx);
@@ -104,6 +124,7 @@ static tsg_status integrator_init(tsg_sim *s, double t0) {
     flag |= ERKStepSetTableNum(s->mem, tab);
     flag |= ERKStepSVtolerances(s->mem, s->o.rtol, atol);
     flag |= ERKStepSetMaxNumSteps(s->mem, s->o.max_steps);
+    if (s->o.min_step > 0) flag |= ERKStepSetMinStep(s->mem, s->o.min_step);
     if (s->root_active) {
       int dir = -1;
       flag |= ERKStepRootInit(s->mem, 1, ground_root);
@@ -121,6 +142,7 @@ static tsg_status integrator_init(tsg_sim *s, double t0) {
     flag |= CVodeSetUserData(s->mem, s);
     flag |= CVodeSVtolerances(s->mem, s->o.rtol, atol);
     flag |= CVodeSetMaxNumSteps(s->mem, s->o.max_steps);
+    if (s->o.min_step > 0) flag |= CVodeSetMinStep(s->mem, s->o.min_step);
     s->J = SUNDenseMatrix(ny, ny, s->ctx);
     s->LS = s->J ? SUNLinSol_Dense(s->y, s->J, s->ctx) : NULL;
     if (!s->LS) flag = -1;
@@ -193,6 +215,16 @@ static tsg_status integrator_reset(tsg_sim *s, double t) {
     flag = CVodeReInit(s->mem, t, s->y);
   }
   return flag ? TSG_ERR_SOLVER : TSG_OK;
+}
+
+/* Re-create the integrator at (t, y): a fresh integrator has no history, so a run that
+ * restarts here and one resumed from a checkpoint of this state take the same steps. */
+static tsg_status integrator_restart(tsg_sim *s, double t) {
+  integrator_counts(s);
+  s->steps_base = s->steps;
+  s->failed_base = s->failed;
+  integrator_free(s);
+  return integrator_init(s, t);
 }
 
 /* Drift of bar lengths (max abs, m) and index of the worst bar. */
@@ -295,12 +327,6 @@ static tsg_status check_step(tsg_sim *s, double t) {
   }
   if (s->first_contact < 0 && m->ground.enabled && tsgi_ground_clearance(m, s->n) < 0)
     s->first_contact = t; /* fallback if the root was not reported (e.g. started below) */
-  integrator_counts(s);
-  if (s->last_h > 0 && s->last_h < s->o.min_step && t < s->o.t_end) {
-    sim_fail(s, "at t = %.9g s: the step size fell to %.3g s, below its floor %.3g s", t,
-             s->last_h, s->o.min_step);
-    return TSG_ERR_DIVERGED;
-  }
   return TSG_OK;
 }
 
@@ -403,10 +429,18 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
       integrator_counts(s);
       if (s->rhs_status == TSG_ERR_SINGULAR)
         sim_fail(s, "at t = %.9g s: the constrained system became singular", tret);
+      else if (s->rhs_status == TSG_ERR_DIVERGED)
+        sim_fail(s, "at t = %.9g s: the state or acceleration of node %d became non-finite "
+                    "(NaN or Inf): the simulation diverged",
+                 isfinite(s->bad_time) ? s->bad_time : s->tn, s->bad_node);
+      else if (flag == ARK_ERR_FAILURE || flag == CV_ERR_FAILURE)
+        sim_fail(s, "at t = %.9g s: the step size cannot shrink below its floor %.3g s "
+                    "without failing the error test",
+                 s->tn, s->o.min_step);
       else
-        sim_fail(s, "at t = %.9g s: the integrator failed (flag %d): %s", tret, flag,
+        sim_fail(s, "at t = %.9g s: the integrator failed (flag %d): %s", s->tn, flag,
                  s->solver_msg);
-      s->failed_status = s->rhs_status == TSG_ERR_SINGULAR ? TSG_ERR_DIVERGED : TSG_ERR_SOLVER;
+      s->failed_status = s->rhs_status ? TSG_ERR_DIVERGED : TSG_ERR_SOLVER;
       return s->failed_status;
     }
     if (flag == ARK_ROOT_RETURN || flag == CV_ROOT_RETURN) {
@@ -578,4 +612,109 @@ tsg_status tsg_sim_set_state(tsg_sim *s, const double *xyz, const double *vel) {
   N_VScale(1.0, s->y, s->yout);
   if (integrator_reset(s, s->t)) return TSG_ERR_SOLVER;
   return TSG_OK;
+}
+
+tsg_status tsg_sim_get_constraint_forces(tsg_sim *s, double *tc, int *n) {
+  if (!s || !n) return TSG_ERR_ARG;
+  *n = s->m->np;
+  if (!tc) return TSG_OK;
+  output_full(s);
+  tsg_status st = tsgi_dyn_eval(s->dyn, s->t, s->n, s->nd, NULL, NULL);
+  if (st) return st;
+  memcpy(tc, tsgi_dyn_tc(s->dyn), sizeof(double) * (size_t)s->m->np);
+  return TSG_OK;
+}
+
+/* ---- checkpoints ----------------------------------------------------------------
+ * A text file of hexadecimal floats (exact), the model's sizes as a fingerprint, and
+ * the counters. Saving restarts the integrator from the saved state so that the saving
+ * run and a resumed run compute the same steps from there on. */
+
+#define CKPT_MAGIC "tsgflow-checkpoint/1"
+
+static unsigned long model_fingerprint(const tsg_model *m) {
+  unsigned long h = 1469598103UL;
+  for (int c = 0; c < m->ncoord; c++) {
+    double v = m->n0[c];
+    unsigned char b[sizeof v];
+    memcpy(b, &v, sizeof v);
+    for (size_t k = 0; k < sizeof v; k++) h = (h ^ b[k]) * 1099511628211UL;
+  }
+  return h ^ (unsigned long)m->nr ^ ((unsigned long)m->ns << 20);
+}
+
+tsg_status tsg_sim_save(tsg_sim *s, const char *path) {
+  if (!s || !path) return TSG_ERR_ARG;
+  char tmp[4096];
+  if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) return TSG_ERR_ARG;
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    sim_fail(s, "cannot write checkpoint %s", tmp);
+    return TSG_ERR_IO;
+  }
+  integrator_counts(s);
+  const int ny = 2 * s->m->nr + NAUDIT;
+  const double *y = N_VGetArrayPointer(s->yout);
+  fprintf(f, "%s\nfingerprint %lu\nny %d\nt %a\n", CKPT_MAGIC, model_fingerprint(s->m), ny, s->t);
+  fprintf(f, "counts %ld %ld %ld\nerrors %a %a %a\nroot %d\n", s->steps, s->rhs_evals,
+          s->failed, s->max_bar_err, s->max_con_err, s->first_contact, s->root_active);
+  for (int k = 0; k < ny; k++) fprintf(f, "%a\n", y[k]);
+  fputs("end\n", f);
+  int bad = ferror(f) != 0;
+  bad |= fflush(f) != 0;
+  bad |= fsync(fileno(f)) != 0;
+  bad |= fclose(f) != 0;
+  if (bad || rename(tmp, path)) {
+    remove(tmp);
+    sim_fail(s, "cannot write checkpoint %s", path);
+    return TSG_ERR_IO;
+  }
+  /* restart from exactly what was saved */
+  N_VScale(1.0, s->yout, s->y);
+  s->tn = s->t;
+  return integrator_restart(s, s->t);
+}
+
+tsg_status tsg_sim_restore(tsg_sim *s, const char *path) {
+  if (!s || !path) return TSG_ERR_ARG;
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    sim_fail(s, "cannot read checkpoint %s", path);
+    return TSG_ERR_IO;
+  }
+  char magic[64] = {0};
+  unsigned long fp = 0;
+  int ny = 0, root = 0;
+  double t = 0, e1 = 0, e2 = 0, e3 = 0;
+  long c1 = 0, c2 = 0, c3 = 0;
+  tsg_status st = TSG_OK;
+  if (fscanf(f, "%63s fingerprint %lu ny %d t %la counts %ld %ld %ld errors %la %la %la root %d",
+             magic, &fp, &ny, &t, &c1, &c2, &c3, &e1, &e2, &e3, &root) != 11 ||
+      strcmp(magic, CKPT_MAGIC))
+    st = TSG_ERR_INPUT;
+  else if (fp != model_fingerprint(s->m) || ny != 2 * s->m->nr + NAUDIT)
+    st = TSG_ERR_INPUT;
+  double *y = N_VGetArrayPointer(s->y);
+  for (int k = 0; k < ny && !st; k++)
+    if (fscanf(f, "%la", &y[k]) != 1 || !isfinite(y[k])) st = TSG_ERR_INPUT;
+  char end[8] = {0};
+  if (!st && (fscanf(f, "%7s", end) != 1 || strcmp(end, "end"))) st = TSG_ERR_INPUT;
+  fclose(f);
+  if (st) {
+    sim_fail(s, "%s is not a checkpoint of this model (or is damaged)", path);
+    return st;
+  }
+  s->t = s->tn = t;
+  N_VScale(1.0, s->y, s->yout);
+  s->rhs_evals = c2;
+  s->max_bar_err = e1;
+  s->max_con_err = e2;
+  s->first_contact = e3;
+  s->failed_status = TSG_OK;
+  s->root_active = root;
+  integrator_free(s);
+  tsg_status rs = integrator_init(s, t);
+  s->steps_base = c1; /* the fresh integrator counts from zero */
+  s->failed_base = c3;
+  return rs;
 }

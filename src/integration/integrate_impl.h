@@ -30,6 +30,8 @@ struct tsg_sim {
   int root_active;
   int project_pending;
   tsg_status rhs_status;
+  int bad_node;    /* node whose acceleration became non-finite */
+  double bad_time; /* when */
   tsg_status failed_status;
   volatile sig_atomic_t interrupt;
   char err[512];
