@@ -39,6 +39,11 @@ bench: deps
 memcheck: build
 	@cd $(BUILD) && ctest -L quick -T memcheck --output-on-failure || (cat Testing/Temporary/MemoryChecker.*.log | head -50; exit 1)
 
+# libFuzzer targets for the model loader and the builder API, FUZZ_SECONDS each.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@bash fuzz/run.sh $(FUZZ_SECONDS)
+
 format:
 	@clang-format -i $$(git ls-files '*.c' '*.h')
 
