@@ -139,6 +139,9 @@ typedef struct {
   double c_added_mass;  ///< ca, added-mass coefficient (default 1)
   double c_coupling;    ///< coefficient of the mA (ω × vt) term (default +2, MODEL.md §2)
   int buoyancy;         ///< beyond: nonzero adds ρ g V on each bar (default 0)
+  int strip;            ///< beyond: nonzero integrates drag and Taylor friction along each
+                        ///< bar (strip theory, 2 × 4 Gauss points) instead of the paper's
+                        ///< centre-velocity forces and torque (default 0)
   tsg_flow_kind flow;   ///< velocity field kind (default uniform)
   double shear_z0;      ///< m, shear profile base
   double shear_height;  ///< m, shear profile height

@@ -45,32 +45,74 @@ void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double
   }
 }
 
+/* Gauss-Legendre points and weights on [0, 1], 4 points: each half of a bar is
+ * integrated separately, so |s|-type kinks at the centre cost no accuracy. */
+static const double gauss4_x[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                                   0.9305681557970263};
+static const double gauss4_w[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                                   0.1739274225687269};
+
+/* Strip theory (beyond the paper): drag and Taylor friction per unit length from the
+ * local relative velocity at points along the bar, integrated to a force at the centre
+ * and a torque about it. */
+static void strip_forces(const tsg_fluid_def *f, const double g[3], double t,
+                         const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
+  const double rho = f->density, mu = f->viscosity, d = in->d, l = in->L;
+  fR[0] = fR[1] = fR[2] = 0;
+  tauR[0] = tauR[1] = tauR[2] = 0;
+  for (int half = 0; half < 2; half++)
+    for (int q = 0; q < 4; q++) {
+      double s = half ? 0.5 * gauss4_x[q] : -0.5 * gauss4_x[q]; /* in [−½, ½] */
+      double w = 0.5 * gauss4_w[q] * l;                          /* metres of bar */
+      double x[3], xd[3], u[3], v[3], vt[3], vn[3], fl[3], arm[3], m[3];
+      for (int k = 0; k < 3; k++) {
+        x[k] = in->r[k] + s * in->b[k];
+        xd[k] = in->rd[k] + s * in->bd[k];
+      }
+      tsgi_fluid_velocity(f, g, x, t, u, NULL);
+      v3_sub(xd, u, v);
+      v3_scale(in->b, v3_dot(in->b, v) * in->inv_l2, vt);
+      v3_sub(v, vt, vn);
+      double vnn = v3_norm(vn);
+      v3_scale(vn, -f->c_pressure * 0.5 * rho * d * vnn, fl);
+      v3_axpy(-2.7 * f->c_tangential * sqrt(rho * mu * d * vnn), vt, fl);
+      v3_axpy(w, fl, fR);
+      v3_scale(in->b, s, arm);
+      v3_cross(arm, fl, m);
+      v3_axpy(w, m, tauR);
+    }
+}
+
+/* The paper's model (eq. 27-29): drag, Taylor friction and torque from the velocity of
+ * the bar's centre. */
+static void centre_forces(const tsg_fluid_def *f, const double *vt, const double *vn,
+                          const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
+  const double rho = f->density, mu = f->viscosity, l = in->L, d = in->d;
+  double vn_norm = v3_norm(vn);
+  v3_scale(vn, -f->c_pressure * 0.5 * rho * l * d * vn_norm, fR);              /* eq. 28 */
+  v3_axpy(-2.7 * f->c_tangential * l * sqrt(rho * mu * d * vn_norm), vt, fR); /* eq. 27 */
+  v3_scale(in->omega, -f->c_pressure * rho * d * l * l * l * vn_norm / 12.0, tauR); /* eq. 29 */
+}
+
 void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,
                     const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
   double u[3], dudt[3], v[3], vt[3], vn[3];
   tsgi_fluid_velocity(f, g, in->r, t, u, dudt);
   v3_sub(in->rd, u, v);
-  double s = v3_dot(in->b, v) * in->inv_l2;
-  v3_scale(in->b, s, vt);
+  v3_scale(in->b, v3_dot(in->b, v) * in->inv_l2, vt);
   v3_sub(v, vt, vn);
-  double vn_norm = v3_norm(vn);
-  const double rho = f->density, mu = f->viscosity, l = in->L, d = in->d;
-  /* pressure drag (eq. 28) */
-  v3_scale(vn, -f->c_pressure * 0.5 * rho * l * d * vn_norm, fR);
-  /* Taylor tangential friction (eq. 27) */
-  v3_axpy(-2.7 * f->c_tangential * l * sqrt(rho * mu * d * vn_norm), vt, fR);
+  if (f->strip) strip_forces(f, g, t, in, fR, tauR);
+  else centre_forces(f, vt, vn, in, fR, tauR);
   /* added-mass coupling of axial sliding and rotation (eq. 28, MODEL.md §2) */
   double wxvt[3];
   v3_cross(in->omega, vt, wxvt);
   v3_axpy(f->c_coupling * in->mA, wxvt, fR);
-  /* torque from pressure drag (eq. 29, acceleration-independent part) */
-  v3_scale(in->omega, -f->c_pressure * rho * d * l * l * l * vn_norm / 12.0, tauR);
-  const double volume = TSG_PI * 0.25 * d * d * l;
-  if (f->buoyancy) v3_axpy(-rho * volume, g, fR); /* beyond: ρ g V, up against gravity */
+  const double volume = TSG_PI * 0.25 * in->d * in->d * in->L;
+  if (f->buoyancy) v3_axpy(-f->density * volume, g, fR); /* beyond: ρ g V, up against gravity */
   if (f->flow == TSG_FLOW_WAVE) {
     /* beyond: inertia of an accelerating fluid, Froude-Krylov + added mass, normal part */
     double an[3];
     v3_perp(in->b, in->inv_l2, dudt, an);
-    v3_axpy(rho * volume + in->mA, an, fR);
+    v3_axpy(f->density * volume + in->mA, an, fR);
   }
 }

@@ -160,10 +160,41 @@ static void test_free_bar_acceleration(void) {
   tsg_model_destroy(&m);
 }
 
+/* Strip theory: the paper's forces for a translating bar, a drag torque for a spinning
+ * one: τ = −cp ρ d ‖ω‖ ω l⁴ / 64 from ∫ x (cp ρ/2) d (ω x)² dx over the bar. */
+static void test_strip_theory(void) {
+  tsg_fluid_def f = tsg_default_fluid();
+  f.enabled = 1;
+  const double L = 0.9, d = 0.03, g[3] = {0, 0, 0};
+  const double mA = f.density * PI * 0.25 * d * d * L;
+  bar_state s;
+  double v[3] = {0.5, -0.8, 0.3}, zero[3] = {0, 0, 0}, fp[3], tp[3], fs[3], ts[3];
+  bar_along_x(&s, L, d, mA, v, zero);
+  tsgi_fluid_bar(&f, g, 0.0, &s.in, fp, tp);
+  f.strip = 1;
+  tsgi_fluid_bar(&f, g, 0.0, &s.in, fs, ts);
+  for (int k = 0; k < 3; k++) {
+    CHECK_NEAR(fs[k], fp[k], 1e-13 * fabs(fp[1]));
+    CHECK_NEAR(ts[k], 0.0, 1e-15);
+  }
+  double w[3] = {0, 0, 3.0};
+  bar_along_x(&s, L, d, mA, zero, w);
+  tsgi_fluid_bar(&f, g, 0.0, &s.in, fs, ts);
+  double expect = -f.c_pressure * f.density * d * 3.0 * 3.0 * L * L * L * L / 64.0;
+  MEASURE("strip theory torque of a spinning bar (N m)", ts[2]);
+  CHECK_REL(ts[2], expect, 1e-12);
+  CHECK_NEAR(fs[0] + fs[1] + fs[2], 0.0, 1e-14);
+  /* the paper's model has no torque there (vn = 0 at the centre) */
+  f.strip = 0;
+  tsgi_fluid_bar(&f, g, 0.0, &s.in, fp, tp);
+  CHECK(tp[2] == 0.0);
+}
+
 int main(void) {
   RUN(test_drag_and_taylor);
   RUN(test_coupling_and_torque);
   RUN(test_buoyancy_and_fields);
   RUN(test_free_bar_acceleration);
+  RUN(test_strip_theory);
   return TSG_TEST_DONE();
 }
