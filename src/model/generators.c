@@ -272,17 +272,6 @@ static int too_large(builder *b, double members) {
 
 /* ---- prism ------------------------------------------------------------------------- */
 
-/* Add one p-bar prism: bottom nodes at angle phase + 2π i/p, top nodes twisted by
-   `twist`, strings bottom ring, top ring, vertical (bottom i to top i − 1 for a positive
-   chirality, top i + 1 for the mirror image). Returns the number of its first node.
-   Ring force densities < 0 mean "leave that ring out". */
-typedef struct {
-  int p;
-  double cx, cy, z0, rb, rt, h, phase, twist;
-  int chirality; /* +1 or −1 */
-  double gb, gt, gv;
-} prism_geom;
-
 static double deg(double d) {
   return d * TSG_PI / 180.0;
 }
@@ -300,6 +289,16 @@ static void polar(double r, double a, double *x, double *y) {
   *y = r * (fabs(s) < 1e-15 ? 0.0 : s);
 }
 
+/* One p-bar prism centred on (cx, cy): bottom nodes at angles phase + 2π i/p and z0, top
+   nodes twisted by `twist` at z0 + h; strings bottom ring (gb), top ring (gt), vertical
+   (gv, bottom i to top i − 1). A ring force density < 0 leaves that ring out. Returns
+   the number of the prism's first node. */
+typedef struct {
+  int p;
+  double cx, cy, z0, rb, rt, h, phase, twist;
+  double gb, gt, gv;
+} prism_geom;
+
 static int add_prism(builder *b, const prism_geom *g) {
   const int p = g->p;
   int first = 0;
@@ -311,7 +310,7 @@ static int add_prism(builder *b, const prism_geom *g) {
   }
   for (int i = 0; i < p; i++) {
     double x, y;
-    polar(g->rt, g->phase + g->chirality * g->twist + 2.0 * TSG_PI * i / p, &x, &y);
+    polar(g->rt, g->phase + g->twist + 2.0 * TSG_PI * i / p, &x, &y);
     node(b, g->cx + x, g->cy + y, g->z0 + g->h);
   }
   for (int i = 0; i < p; i++)
@@ -322,10 +321,8 @@ static int add_prism(builder *b, const prism_geom *g) {
   if (g->gt >= 0)
     for (int i = 0; i < p; i++)
       string_fd(b, first + p + i, first + p + (i + 1) % p, g->gt);
-  for (int i = 0; i < p; i++) {
-    int j = (i + (g->chirality > 0 ? p - 1 : 1)) % p;
-    string_fd(b, first + i, first + p + j, g->gv);
-  }
+  for (int i = 0; i < p; i++)
+    string_fd(b, first + i, first + p + (i + p - 1) % p, g->gv);
   return first;
 }
 
@@ -352,7 +349,6 @@ tsg_status tsgi_gen_prism(const tsgi_prism_params *pp, tsg_model **out, char *er
     g.rt = pp->radius_top;
     g.h = pp->height;
     g.twist = isnan(pp->twist_deg) ? equilibrium_twist(p) : deg(pp->twist_deg);
-    g.chirality = 1;
     tsgi_prism_equilibrium(p, g.rb, g.rt, pp->lambda, &g.gb, &g.gt, &g.gv);
     if (!isnan(pp->gamma_bottom)) g.gb = pp->gamma_bottom;
     if (!isnan(pp->gamma_top)) g.gt = pp->gamma_top;
@@ -425,7 +421,6 @@ tsg_status tsgi_gen_tower(const tsgi_tower_params *tp, tsg_model **out, char *er
     g.rb = g.rt = r;
     g.h = h;
     g.twist = alpha;
-    g.chirality = 1;
     g.gv = gv;
     for (int s = 1; s <= N && !b.st; s++) {
       g.z0 = z0 + h * (s - 1);
@@ -568,10 +563,10 @@ static tsg_status gen_selfsim(const tsgi_selfsim_params *sp, int dbar, tsg_model
         c[j] = m[j] + w * e[j];
         d[j] = m[j] - w * e[j];
       }
-      int im = -1, ic, id;
-      if (!dbar && (im = push_point(&pts, m)) < 0) break;
-      if ((ic = push_point(&pts, c)) < 0 || (id = push_point(&pts, d)) < 0) {
-        im = -2;
+      int im = dbar ? 0 : push_point(&pts, m);
+      int ic = push_point(&pts, c), id = push_point(&pts, d);
+      if (im < 0 || ic < 0 || id < 0) {
+        fail(&b, TSG_ERR_NOMEM, "out of memory");
         break;
       }
       if (!dbar) node(&b, m[0], m[1], m[2]);
@@ -592,7 +587,6 @@ static tsg_status gen_selfsim(const tsgi_selfsim_params *sp, int dbar, tsg_model
       }
       nnext += 4;
     }
-    if (!b.st && nnext != 4 * ncur) fail(&b, TSG_ERR_NOMEM, "out of memory");
     int *tmp = cur;
     cur = next;
     next = tmp;
@@ -662,7 +656,6 @@ tsg_status tsgi_gen_grid(const tsgi_grid_params *gp, tsg_model **out, char *err,
   g.h = gp->height;
   g.z0 = gp->c.lift;
   g.twist = equilibrium_twist(p);
-  g.chirality = 1;
   tsgi_prism_equilibrium(p, g.rb, g.rt, gp->lambda, &g.gb, &g.gt, &g.gv);
   for (int iy = 0; iy < ny && !b.st; iy++)
     for (int ix = 0; ix < nx && !b.st; ix++) {
