@@ -56,15 +56,15 @@ static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, s
   p.c.flow_velocity[0] = c->flow;
   p.c.sim.t_end = 5.0;
   p.c.sim.output_dt = 0.01;
-  const double g5 = 5.0 * sqrt(3.0);
-  p.gamma_bottom = p.gamma_top = g5;
+  /* the generator's self-stress for λ = 15 N/m: 5√3 N/m top and bottom, 15 N/m vertical */
+  double gb, gt, gv;
+  tsgi_prism_equilibrium(3, 0.25, 0.25, 15.0, &gb, &gt, &gv);
   if (c->landing) {
-    p.gamma_vertical = 15.0;
     p.c.gravity = 9.81;
     p.c.ground = 1;
     p.c.lift = 1.0;
   } else {
-    p.gamma_vertical = g5; /* "to induce motion": vertical strings under-tensioned */
+    p.gamma_vertical = gt; /* 5√3 "to induce motion": vertical strings under-tensioned */
     p.fix_bottom = 1;
   }
   return tsgi_gen_prism(&p, out, err, n);

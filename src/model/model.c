@@ -341,6 +341,7 @@ static int cmp_bar_pair(const void *pa, const void *pb) {
 
 static tsg_status validate_items(tsg_model *m) {
   tsg_status st;
+  const double scale = model_scale(m); /* once: it visits every node */
   if (m->n_bars == 0)
     return tsgi_model_fail(m, TSG_ITEM_BAR, -1, "", "the model has no bars");
   for (int i = 0; i < m->n_nodes; i++)
@@ -367,7 +368,7 @@ static tsg_status validate_items(tsg_model *m) {
                              "bar %d: diameter must be a positive number of m, got %g", i + 1,
                              b->diameter);
     double l = dist3(m->node_xyz + 3 * (b->nodes[0] - 1), m->node_xyz + 3 * (b->nodes[1] - 1));
-    if (!(l > 1e-9 * model_scale(m)))
+    if (!(l > 1e-9 * scale))
       return tsgi_model_fail(m, TSG_ITEM_BAR, i, "nodes",
                              "bar %d has zero length: nodes %d and %d are at the same place",
                              i + 1, b->nodes[0], b->nodes[1]);
@@ -433,7 +434,7 @@ static tsg_status validate_items(tsg_model *m) {
     if (!isfinite(s->rest_value))
       return tsgi_model_fail(m, TSG_ITEM_STRING, i, field, "string %d: %s is not finite", i + 1,
                              field);
-    if (s->rest_kind != TSG_REST_LENGTH && !(l > 1e-9 * model_scale(m)))
+    if (s->rest_kind != TSG_REST_LENGTH && !(l > 1e-9 * scale))
       return tsgi_model_fail(m, TSG_ITEM_STRING, i, "nodes",
                              "string %d has zero initial length, so its %s cannot give a rest "
                              "length",
@@ -464,7 +465,7 @@ static tsg_status validate_items(tsg_model *m) {
         return tsgi_model_fail(m, TSG_ITEM_CONSTRAINT, i, "pin",
                                "constraint %d pins node %d to itself", i + 1, c->nodes[0]);
       double dd = dist3(m->node_xyz + 3 * (c->nodes[0] - 1), m->node_xyz + 3 * (c->nodes[1] - 1));
-      if (dd > 1e-9 * model_scale(m))
+      if (dd > 1e-9 * scale)
         return tsgi_model_fail(m, TSG_ITEM_CONSTRAINT, i, "pin",
                                "constraint %d pins nodes %d and %d, which are %g m apart "
                                "(a pin needs coincident nodes)",
@@ -481,7 +482,7 @@ static tsg_status validate_items(tsg_model *m) {
         const double *x = m->node_xyz + 3 * (c->nodes[0] - 1);
         for (int k = 0; k < 3; k++)
           if ((ax >> k) & 1u)
-            if (fabs(x[k] - c->at[k]) > 1e-9 * model_scale(m))
+            if (fabs(x[k] - c->at[k]) > 1e-9 * scale)
               return tsgi_model_fail(
                   m, TSG_ITEM_CONSTRAINT, i, "at",
                   "constraint %d fixes node %d at %c = %g m, but the node starts at %g m "

@@ -13,5 +13,9 @@ for r in ex1_free_vacuum ex1_free_water ex2_water_still ex2_water_3ms ex3_landin
   for p in coordinates velocities bar_length_error timelapse; do ok test -s "$work/$r/$p.png"; done
 done
 for r in ex1_free_water ex2_water_3ms ex3_landing_water; do ok test -s "$work/$r/overlay_coordinates.png"; done
+# the study runs exactly the models shipped in examples/paper/ (comments aside)
+for r in ex1_free_vacuum ex1_free_water ex2_water_still ex2_water_3ms ex3_landing_vacuum ex3_landing_water; do
+  ok diff -q <(grep -v '^#' "$work/$r/model.yaml") <(grep -v '^#' "$src/examples/paper/$r.yaml")
+done
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
