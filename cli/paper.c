@@ -75,6 +75,8 @@ static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, s
 typedef struct {
   double period;       /* s, dominant period of the top nodes (NAN if none) */
   double amp0;         /* m, largest deviation from the final position */
+  double amp_first;    /* m, peak-to-peak of the signal in the first second */
+  double amp_last;     /* m, peak-to-peak in the last second */
   double decay_1pct;   /* s, time after which the deviation stays below 1 % (NAN: never) */
   double drift_x;      /* m, mean x of nodes 4-6 at the end minus at the start */
   double rebound;      /* m, highest the lowest node gets after the first contact */
@@ -135,6 +137,14 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
   double fin = s[K - 1], a0 = 0;
   for (int k = 0; k < K; k++) a0 = fmax(a0, fabs(s[k] - fin));
   out->amp0 = a0;
+  double lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY, hi2 = -INFINITY;
+  double tend = tr->t[K - 1];
+  for (int k = 0; k < K; k++) {
+    if (tr->t[k] <= 1.0) lo1 = fmin(lo1, s[k]), hi1 = fmax(hi1, s[k]);
+    if (tr->t[k] >= tend - 1.0) lo2 = fmin(lo2, s[k]), hi2 = fmax(hi2, s[k]);
+  }
+  out->amp_first = hi1 - lo1;
+  out->amp_last = hi2 - lo2;
   out->decay_1pct = NAN;
   for (int k = K - 1; k >= 0; k--)
     if (fabs(s[k] - fin) > 0.01 * a0) {
@@ -467,6 +477,10 @@ int cmd_paper(int argc, char **argv) {
       fprintf(f, "| amplitude (largest deviation from the final position) | %.3g mm | %.3g mm | "
                  "not stated |\n",
               1e3 * v->amp0, 1e3 * w->amp0);
+      fprintf(f, "| peak-to-peak in the first second → in the last second | %.3g → %.3g mm "
+                 "(%.0f %% left) | %.3g → %.3g mm (%.0f %% left) | |\n",
+              1e3 * v->amp_first, 1e3 * v->amp_last, 100 * v->amp_last / v->amp_first,
+              1e3 * w->amp_first, 1e3 * w->amp_last, 100 * w->amp_last / w->amp_first);
       fmt_num(b1, sizeof b1, v->decay_1pct, "s");
       fmt_num(b2, sizeof b2, w->decay_1pct, "s");
       fprintf(f, "| decay to 1 %% of the initial amplitude | %s | %s | \"quickly damped\" in "
@@ -505,11 +519,25 @@ int cmd_paper(int argc, char **argv) {
                    "added mass; at rest the quadratic drag has no linear part.\n\n",
                 mode + 1, pred, ratio, 100 * fabs(ratio - pred) / pred);
       }
+      double mb = models[1]->mb[0], mA = models[1]->mA[0];
+      fprintf(f, "With nodes 1–3 fixed every bar turns about its fixed end, so all its "
+                 "velocity is normal to it and the added mass scales the whole mass matrix: "
+                 "every mode's period grows by √((mb + mA)/mb) = √((%.3g + %.4g)/%.3g) = "
+                 "%.4f, which is what both the modes and the measurement show.\n\n",
+              mb, mA, mb, sqrt((mb + mA) / mb));
       fprintf(f, "The paper shows a free periodic oscillation without fluid and a fast decay "
-                 "in water. With its stated parameters the motion is sub-millimetre (%.3g mm), "
-                 "where the quadratic pressure drag ∝ ‖vn‖² is weak; the string dampers "
-                 "(µ = 0.1 N·s/m) act in both runs. tsgflow reports what the model gives.\n\n",
-              1e3 * v->amp0);
+                 "in water. With its stated parameters the motion is sub-millimetre (%.3g mm) "
+                 "and slow (peak node speeds of a few cm/s), where the quadratic pressure "
+                 "drag ∝ ‖vn‖² is tiny; the damping of both runs comes mostly from the string "
+                 "dampers (µ = 0.1 N·s/m). In water the same dampers act on a heavier, slower "
+                 "structure, so the damping ratio falls (ζ of the dominant mode %.2e → %.2e) "
+                 "and the water run keeps more of its motion after 5 s (%.0f %% against "
+                 "%.0f %%): the model does not reproduce the paper's \"quickly damped to its "
+                 "equilibrium\" with these parameters, and tsgflow reports what the model "
+                 "gives rather than tuning it. A larger motion (e.g. a stronger initial "
+                 "imbalance) makes the quadratic drag dominate.\n\n",
+              1e3 * v->amp0, mode >= 0 ? md.z_vac[mode] : NAN, mode >= 0 ? md.z_wat[mode] : NAN,
+              100 * w->amp_last / w->amp_first, 100 * v->amp_last / v->amp_first);
       /* ---- Ex. 2 ---- */
       const measures *s0 = &meas[2], *s3 = &meas[3];
       char sl0[128], sl3[128], sle[128];
