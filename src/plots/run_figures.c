@@ -1,0 +1,506 @@
+/* The figures of a run: derived quantities (bar length and fixed-node errors) and the
+ * set of PNG files that `tsgflow plot` writes. See run_figures.h. */
+#include "plots/run_figures.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/vec3.h"
+#include "model/model_impl.h"
+#include "plots/plots.h"
+
+static tsg_status fail(char *err, size_t err_size, tsg_status st, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+static tsg_status fail(char *err, size_t err_size, tsg_status st, const char *fmt, ...) {
+  if (err && err_size) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, err_size, fmt, ap);
+    va_end(ap);
+  }
+  return st;
+}
+
+/* ---- derived quantities ------------------------------------------------------------ */
+
+tsg_status tsgi_model_fixed_nodes(const tsg_model *m, int *nodes, unsigned *axes, double *at,
+                                  int cap, int *count) {
+  if (!m || !count) return TSG_ERR_ARG;
+  int *slot_of = malloc(sizeof(int) * (size_t)(m->n_nodes + 1)); /* node -> entry */
+  if (!slot_of) return TSG_ERR_NOMEM;
+  for (int i = 0; i <= m->n_nodes; i++)
+    slot_of[i] = -1;
+  int n = 0;
+  tsg_status st = TSG_OK;
+  for (int c = 0; c < m->n_cons; c++) {
+    const tsg_constraint_def *con = &m->cons[c];
+    if (con->kind != TSG_FIX) continue;
+    const int node = con->nodes[0];
+    if (node < 1 || node > m->n_nodes) {
+      st = TSG_ERR_INPUT;
+      break;
+    }
+    const unsigned ax = con->axes ? con->axes & TSG_AXES_ALL : TSG_AXES_ALL;
+    int slot = slot_of[node];
+    if (slot < 0) {
+      slot = slot_of[node] = n++;
+      if (slot < cap) {
+        if (nodes) nodes[slot] = node;
+        if (axes) axes[slot] = 0;
+        if (at) memcpy(at + 3 * slot, m->node_xyz + 3 * (node - 1), 3 * sizeof(double));
+      }
+    }
+    if (slot < cap) {
+      if (axes) axes[slot] |= ax;
+      if (at && con->has_at)
+        for (int k = 0; k < 3; k++)
+          if (ax & (1u << k)) at[3 * slot + k] = con->at[k];
+    }
+  }
+  free(slot_of);
+  *count = n;
+  return st;
+}
+
+tsg_status tsgi_bar_length_errors(const tsg_model *m, const tsgi_trajectory *tr, double *out) {
+  if (!m || !tr || !out) return TSG_ERR_ARG;
+  if (m->n_nodes != tr->n_nodes) return TSG_ERR_INPUT;
+  for (int b = 0; b < m->n_bars; b++) {
+    const int i = m->bars[b].nodes[0], j = m->bars[b].nodes[1];
+    if (i < 1 || j < 1 || i > m->n_nodes || j > m->n_nodes) return TSG_ERR_INPUT;
+    double d[3];
+    v3_sub(m->node_xyz + 3 * (j - 1), m->node_xyz + 3 * (i - 1), d);
+    const double l0 = v3_norm(d);
+    for (int k = 0; k < tr->n_rows; k++) {
+      v3_sub(tsgi_trajectory_pos(tr, k, j), tsgi_trajectory_pos(tr, k, i), d);
+      out[(size_t)b * (size_t)tr->n_rows + (size_t)k] = fabs(v3_norm(d) - l0);
+    }
+  }
+  return TSG_OK;
+}
+
+tsg_status tsgi_fixed_node_errors(const tsg_model *m, const tsgi_trajectory *tr, double *out) {
+  if (!m || !tr || !out) return TSG_ERR_ARG;
+  if (m->n_nodes != tr->n_nodes) return TSG_ERR_INPUT;
+  int nf = 0;
+  tsg_status st = tsgi_model_fixed_nodes(m, NULL, NULL, NULL, 0, &nf);
+  if (st || nf == 0) return st;
+  int *nodes = malloc(sizeof(int) * (size_t)nf);
+  unsigned *axes = malloc(sizeof(unsigned) * (size_t)nf);
+  double *at = malloc(sizeof(double) * 3 * (size_t)nf);
+  if (!nodes || !axes || !at) {
+    st = TSG_ERR_NOMEM;
+    goto done;
+  }
+  st = tsgi_model_fixed_nodes(m, nodes, axes, at, nf, &nf);
+  if (st) goto done;
+  for (int f = 0; f < nf; f++)
+    for (int k = 0; k < tr->n_rows; k++) {
+      const double *p = tsgi_trajectory_pos(tr, k, nodes[f]);
+      double s = 0;
+      for (int c = 0; c < 3; c++)
+        if (axes[f] & (1u << c)) s += (p[c] - at[3 * f + c]) * (p[c] - at[3 * f + c]);
+      out[(size_t)f * (size_t)tr->n_rows + (size_t)k] = sqrt(s);
+    }
+done:
+  free(nodes);
+  free(axes);
+  free(at);
+  return st;
+}
+
+/* ---- the figure set ----------------------------------------------------------------- */
+
+static const char *const xyz_labels[3] = {"x (m)", "y (m)", "z (m)"};
+static const char *const dxyz_labels[3] = {"x − x(0) (m)", "y − y(0) (m)", "z − z(0) (m)"};
+static const char *const vel_labels[3] = {"v#dx#u (m/s)", "v#dy#u (m/s)", "v#dz#u (m/s)"};
+
+static void note(tsgi_run_plot_result *res, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void note(tsgi_run_plot_result *res, const char *fmt, ...) {
+  if (res->n_notes >= TSGI_FIG_MAX) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(res->notes[res->n_notes++], sizeof res->notes[0], fmt, ap);
+  va_end(ap);
+}
+
+static tsg_status figure_path(const tsgi_run_plot *req, const char *name, char *buf, char *err,
+                              size_t err_size) {
+  const size_t l = strlen(req->dir);
+  const int slash = l > 0 && req->dir[l - 1] == '/';
+  int w = snprintf(buf, TSGI_FIG_PATH_MAX, "%s%s%s", req->dir, slash ? "" : "/", name);
+  if (w < 0 || w >= TSGI_FIG_PATH_MAX)
+    return fail(err, err_size, TSG_ERR_ARG, "output path too long: %s/%s", req->dir, name);
+  return TSG_OK;
+}
+
+static void written(tsgi_run_plot_result *res, const char *path) {
+  if (res->n_written >= TSGI_FIG_MAX) return;
+  snprintf(res->written[res->n_written++], TSGI_FIG_PATH_MAX, "%s", path);
+}
+
+/* Components (positions or velocities) of the chosen nodes: data[(s*3 + c)*n + k]. */
+static double *node_series(const tsgi_trajectory *tr, const int *nodes, int n_sel, int velocity) {
+  const size_t n = (size_t)tr->n_rows;
+  double *d = malloc(sizeof(double) * n * 3 * (size_t)n_sel);
+  if (!d) return NULL;
+  for (int s = 0; s < n_sel; s++)
+    for (int c = 0; c < 3; c++)
+      for (size_t k = 0; k < n; k++) {
+        const double *p = velocity ? tsgi_trajectory_vel(tr, (int)k, nodes[s])
+                                   : tsgi_trajectory_pos(tr, (int)k, nodes[s]);
+        d[((size_t)s * 3 + (size_t)c) * n + k] = p[c];
+      }
+  return d;
+}
+
+/* Range of the finite values of one curve. */
+static void curve_range(const double *y, int n, double *lo, double *hi, double *mag) {
+  for (int k = 0; k < n; k++) {
+    if (!isfinite(y[k])) continue;
+    *lo = fmin(*lo, y[k]);
+    *hi = fmax(*hi, y[k]);
+    *mag = fmax(*mag, fabs(y[k]));
+  }
+}
+
+static void subtract_initial(double *y, int n) {
+  int k0 = 0;
+  while (k0 < n && !isfinite(y[k0]))
+    k0++;
+  if (k0 == n) return;
+  const double y0 = y[k0];
+  for (int k = 0; k < n; k++)
+    y[k] -= y0;
+}
+
+/* Small motions (every curve moves less than 2 % of the spread between the curves, as in
+ * the paper's Ex. 1) would be flat lines at the nodes' positions: draw the displacements
+ * from t = 0 instead, per coordinate, and say so in the axis label. Series layout of
+ * node_series(); @p b (may be NULL) is a second run drawn on the same axes. */
+static void small_motion(double *a, int n_a, double *b, int n_b, int n_sel, const char **ylabels) {
+  for (int c = 0; c < 3; c++) {
+    double lo = INFINITY, hi = -INFINITY, mag = 0, motion = 0;
+    for (int r = 0; r < (b ? 2 : 1); r++)
+      for (int s = 0; s < n_sel; s++) {
+        const int n = r ? n_b : n_a;
+        const double *y = (r ? b : a) + ((size_t)s * 3 + (size_t)c) * (size_t)n;
+        double l = INFINITY, h = -INFINITY;
+        curve_range(y, n, &l, &h, &mag);
+        if (h >= l) {
+          motion = fmax(motion, h - l);
+          lo = fmin(lo, l);
+          hi = fmax(hi, h);
+        }
+      }
+    ylabels[c] = xyz_labels[c];
+    if (!(hi > lo) || !(motion < 0.02 * (hi - lo)) || !(motion > 1e-9 * mag)) continue;
+    ylabels[c] = dxyz_labels[c];
+    for (int r = 0; r < (b ? 2 : 1); r++)
+      for (int s = 0; s < n_sel; s++) {
+        const int n = r ? n_b : n_a;
+        subtract_initial((r ? b : a) + ((size_t)s * 3 + (size_t)c) * (size_t)n, n);
+      }
+  }
+}
+
+/* Row nearest to time t. */
+static int nearest_row(const tsgi_trajectory *tr, double t) {
+  int best = 0;
+  for (int k = 1; k < tr->n_rows; k++)
+    if (fabs(tr->t[k] - t) < fabs(tr->t[best] - t)) best = k;
+  return best;
+}
+
+static tsg_status draw_nodes(const tsgi_run_plot *req, tsgi_run_plot_result *res, const int *nodes,
+                             int n_sel, const char *const *labels, char *err, size_t err_size) {
+  const char *run = req->label ? req->label : "run";
+  char path[TSGI_FIG_PATH_MAX], title[256];
+  for (int velocity = 0; velocity <= 1; velocity++) {
+    tsg_status st =
+        figure_path(req, velocity ? "velocities.png" : "coordinates.png", path, err, err_size);
+    if (st) return st;
+    double *d = node_series(req->run, nodes, n_sel, velocity);
+    if (!d) return fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    snprintf(title, sizeof title, "%s of the nodes: %s", velocity ? "Velocities" : "Coordinates",
+             run);
+    const char *yl[3] = {vel_labels[0], vel_labels[1], vel_labels[2]};
+    if (!velocity) small_motion(d, req->run->n_rows, NULL, 0, n_sel, yl);
+    st = tsgi_plot_series(path, title, yl, 3, req->run->t, req->run->n_rows, n_sel, d, labels, err,
+                          err_size);
+    free(d);
+    if (st) return st;
+    written(res, path);
+  }
+  return TSG_OK;
+}
+
+static tsg_status draw_overlays(const tsgi_run_plot *req, tsgi_run_plot_result *res,
+                                const int *nodes, int n_sel, const char *const *labels, char *err,
+                                size_t err_size) {
+  const char *ra = req->label ? req->label : "A", *rb = req->label2 ? req->label2 : "B";
+  char path[TSGI_FIG_PATH_MAX], title[256];
+  for (int velocity = 0; velocity <= 1; velocity++) {
+    tsg_status st = figure_path(
+        req, velocity ? "overlay_velocities.png" : "overlay_coordinates.png", path, err, err_size);
+    if (st) return st;
+    double *a = node_series(req->run, nodes, n_sel, velocity);
+    double *b = node_series(req->compare, nodes, n_sel, velocity);
+    if (!a || !b) {
+      free(a);
+      free(b);
+      return fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    }
+    snprintf(title, sizeof title, "%s of the nodes: %s and %s",
+             velocity ? "Velocities" : "Coordinates", ra, rb);
+    const char *yl[3] = {vel_labels[0], vel_labels[1], vel_labels[2]};
+    if (!velocity) small_motion(a, req->run->n_rows, b, req->compare->n_rows, n_sel, yl);
+    tsgi_overlay ov = {title,
+                       yl,
+                       3,
+                       n_sel,
+                       labels,
+                       ra,
+                       rb,
+                       req->run->t,
+                       req->run->n_rows,
+                       a,
+                       req->compare->t,
+                       req->compare->n_rows,
+                       b};
+    st = tsgi_plot_series_overlay(path, &ov, err, err_size);
+    free(a);
+    free(b);
+    if (st) return st;
+    written(res, path);
+  }
+  return TSG_OK;
+}
+
+static tsg_status draw_bar_errors(const tsgi_run_plot *req, tsgi_run_plot_result *res, char *err,
+                                  size_t err_size) {
+  const tsg_model *m = req->model;
+  const tsgi_trajectory *tr = req->run;
+  char path[TSGI_FIG_PATH_MAX], title[256];
+  tsg_status st = figure_path(req, "bar_length_error.png", path, err, err_size);
+  if (st) return st;
+  if (m->n_bars < 1) {
+    note(res, "bar_length_error.png: the model has no bars");
+    return TSG_OK;
+  }
+  double *e = malloc(sizeof(double) * (size_t)m->n_bars * (size_t)tr->n_rows);
+  char *text = malloc(64 * (size_t)m->n_bars);
+  const char **labels = malloc(sizeof(char *) * (size_t)m->n_bars);
+  if (!e || !text || !labels) {
+    st = fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  st = tsgi_bar_length_errors(m, tr, e);
+  if (st) {
+    st = fail(err, err_size, st, "bar length errors: the model does not match the run");
+    goto done;
+  }
+  for (int b = 0; b < m->n_bars; b++) {
+    snprintf(text + 64 * b, 64, "bar %d (nodes %d-%d)", b + 1, m->bars[b].nodes[0],
+             m->bars[b].nodes[1]);
+    labels[b] = text + 64 * b;
+  }
+  snprintf(title, sizeof title, "Bar length error: %s", req->label ? req->label : "run");
+  st = tsgi_plot_log_series(path, title, "|‖n#dj#u - n#di#u‖ - l(0)| (m)", tr->t, tr->n_rows,
+                            m->n_bars, e, labels, err, err_size);
+  if (!st) written(res, path);
+done:
+  free(e);
+  free(text);
+  free(labels);
+  return st;
+}
+
+static tsg_status draw_fixed_errors(const tsgi_run_plot *req, tsgi_run_plot_result *res, char *err,
+                                    size_t err_size) {
+  const tsg_model *m = req->model;
+  const tsgi_trajectory *tr = req->run;
+  char path[TSGI_FIG_PATH_MAX], title[256];
+  int nf = 0;
+  tsg_status st = tsgi_model_fixed_nodes(m, NULL, NULL, NULL, 0, &nf);
+  if (st) return fail(err, err_size, st, "the model's fix constraints are invalid");
+  if (nf == 0) {
+    note(res, "fixed_node_error.png: the model has no fixed nodes");
+    return TSG_OK;
+  }
+  st = figure_path(req, "fixed_node_error.png", path, err, err_size);
+  if (st) return st;
+  double *e = malloc(sizeof(double) * (size_t)nf * (size_t)tr->n_rows);
+  int *nodes = malloc(sizeof(int) * (size_t)nf);
+  unsigned *axes = malloc(sizeof(unsigned) * (size_t)nf);
+  char *text = malloc(64 * (size_t)nf);
+  const char **labels = malloc(sizeof(char *) * (size_t)nf);
+  if (!e || !nodes || !axes || !text || !labels) {
+    st = fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  tsgi_model_fixed_nodes(m, nodes, axes, NULL, nf, &nf);
+  st = tsgi_fixed_node_errors(m, tr, e);
+  if (st) {
+    st = fail(err, err_size, st, "fixed-node errors: the model does not match the run");
+    goto done;
+  }
+  for (int f = 0; f < nf; f++) {
+    if (axes[f] == TSG_AXES_ALL) {
+      snprintf(text + 64 * f, 64, "node %d", nodes[f]);
+    } else {
+      char ax[8] = "";
+      for (int c = 0; c < 3; c++)
+        if (axes[f] & (1u << c)) strncat(ax, &"xyz"[c], 1);
+      snprintf(text + 64 * f, 64, "node %d (%s fixed)", nodes[f], ax);
+    }
+    labels[f] = text + 64 * f;
+  }
+  snprintf(title, sizeof title, "Fixed-node error: %s", req->label ? req->label : "run");
+  st = tsgi_plot_log_series(path, title, "‖n#di#u(t) - n#di#u(0)‖ (m)", tr->t, tr->n_rows, nf, e,
+                            labels, err, err_size);
+  if (!st) written(res, path);
+done:
+  free(e);
+  free(nodes);
+  free(axes);
+  free(text);
+  free(labels);
+  return st;
+}
+
+static tsg_status draw_timelapse(const tsgi_run_plot *req, tsgi_run_plot_result *res,
+                                 const double *times, int n_times, char *err, size_t err_size) {
+  const tsg_model *m = req->model;
+  const tsgi_trajectory *tr = req->run;
+  char path[TSGI_FIG_PATH_MAX], title[256];
+  tsg_status st = figure_path(req, "timelapse.png", path, err, err_size);
+  if (st) return st;
+  const size_t per = 3 * (size_t)tr->n_nodes;
+  double *xyz = malloc(sizeof(double) * per * (size_t)n_times);
+  int *bars = malloc(sizeof(int) * 2 * (size_t)(m->n_bars + 1));
+  int *strings = malloc(sizeof(int) * 2 * (size_t)(m->n_strings + 1));
+  double ft[TSGI_FIG_MAX_TIMES];
+  if (!xyz || !bars || !strings) {
+    st = fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  for (int f = 0; f < n_times; f++) {
+    const int k = nearest_row(tr, times[f]);
+    ft[f] = tr->t[k];
+    memcpy(xyz + per * (size_t)f, tsgi_trajectory_pos(tr, k, 1), sizeof(double) * per);
+  }
+  tsg_model_get_topology(m, bars, strings);
+  tsgi_structure_views v;
+  memset(&v, 0, sizeof v);
+  v.n_nodes = tr->n_nodes;
+  v.n_frames = n_times;
+  v.times = ft;
+  v.xyz = xyz;
+  v.n_bars = m->n_bars;
+  v.bar_nodes = bars;
+  v.n_strings = m->n_strings;
+  v.string_nodes = strings;
+  v.has_ground = m->ground.enabled;
+  v.ground_z = m->ground.height;
+  v.has_flow = m->fluid.enabled;
+  memcpy(v.flow, m->fluid.velocity, sizeof v.flow);
+  snprintf(title, sizeof title, "Time-lapse: %s", req->label ? req->label : "run");
+  st = tsgi_plot_structure_3d(path, title, &v, err, err_size);
+  if (!st) written(res, path);
+done:
+  free(xyz);
+  free(bars);
+  free(strings);
+  return st;
+}
+
+tsg_status tsgi_plot_run(const tsgi_run_plot *req, tsgi_run_plot_result *res, char *err,
+                         size_t err_size) {
+  if (!res) return fail(err, err_size, TSG_ERR_ARG, "no result");
+  memset(res, 0, sizeof *res);
+  if (!req || !req->dir || !req->run || req->run->n_rows < 1 || req->run->n_nodes < 1)
+    return fail(err, err_size, TSG_ERR_ARG, "nothing to plot");
+  const tsgi_trajectory *tr = req->run;
+
+  /* nodes */
+  int nodes[TSGI_FIG_MAX_NODES], n_sel = 0;
+  if (req->n_nodes > TSGI_FIG_MAX_NODES)
+    return fail(err, err_size, TSG_ERR_ARG, "at most %d nodes can be drawn", TSGI_FIG_MAX_NODES);
+  if (req->n_nodes > 0) {
+    if (!req->nodes) return fail(err, err_size, TSG_ERR_ARG, "no node list");
+    for (int i = 0; i < req->n_nodes; i++) {
+      if (req->nodes[i] < 1 || req->nodes[i] > tr->n_nodes)
+        return fail(err, err_size, TSG_ERR_ARG, "node %d does not exist (the run has %d nodes)",
+                    req->nodes[i], tr->n_nodes);
+      nodes[n_sel++] = req->nodes[i];
+    }
+  } else if (tr->n_nodes >= 6) {
+    for (int i = 0; i < 3; i++)
+      nodes[n_sel++] = 4 + i;
+  } else {
+    for (int i = 0; i < tr->n_nodes; i++)
+      nodes[n_sel++] = i + 1;
+  }
+  char lab[TSGI_FIG_MAX_NODES][32];
+  const char *labels[TSGI_FIG_MAX_NODES];
+  for (int i = 0; i < n_sel; i++) {
+    snprintf(lab[i], sizeof lab[i], "node %d", nodes[i]);
+    labels[i] = lab[i];
+  }
+
+  /* times of the time-lapse views */
+  const double t0 = tr->t[0], t1 = tr->t[tr->n_rows - 1];
+  const double tol = tr->n_rows > 1 ? 0.5 * (t1 - t0) / (tr->n_rows - 1) + 1e-9 : 1e-9;
+  double times[TSGI_FIG_MAX_TIMES];
+  int n_times = 0;
+  if (req->n_times > TSGI_FIG_MAX_TIMES)
+    return fail(err, err_size, TSG_ERR_ARG, "at most %d time-lapse times", TSGI_FIG_MAX_TIMES);
+  if (req->n_times > 0) {
+    if (!req->times) return fail(err, err_size, TSG_ERR_ARG, "no time list");
+    for (int i = 0; i < req->n_times; i++) {
+      if (!(req->times[i] >= t0 - tol && req->times[i] <= t1 + tol))
+        return fail(err, err_size, TSG_ERR_ARG, "time %g s is outside the run (%.6g s to %.6g s)",
+                    req->times[i], t0, t1);
+      times[n_times++] = req->times[i];
+    }
+  } else if (t0 <= tol && t1 >= 2.0 - tol) {
+    for (int i = 0; i < 3; i++)
+      times[n_times++] = i;
+  } else {
+    times[n_times++] = t0;
+    if (t1 > t0) {
+      times[n_times++] = 0.5 * (t0 + t1);
+      times[n_times++] = t1;
+    }
+  }
+
+  if (req->model && req->model->n_nodes != tr->n_nodes)
+    return fail(err, err_size, TSG_ERR_INPUT, "the model has %d nodes but the run has %d",
+                req->model->n_nodes, tr->n_nodes);
+  if (req->compare && req->compare->n_nodes != tr->n_nodes)
+    return fail(err, err_size, TSG_ERR_INPUT, "the second run has %d nodes but the first %d",
+                req->compare->n_nodes, tr->n_nodes);
+
+  tsg_status st = draw_nodes(req, res, nodes, n_sel, labels, err, err_size);
+  if (!st && req->compare) st = draw_overlays(req, res, nodes, n_sel, labels, err, err_size);
+  if (st) return st;
+  if (!req->model) {
+    note(res, "bar_length_error.png, fixed_node_error.png, timelapse.png: no model");
+    return TSG_OK;
+  }
+  st = draw_bar_errors(req, res, err, err_size);
+  if (!st) st = draw_fixed_errors(req, res, err, err_size);
+  if (!st) st = draw_timelapse(req, res, times, n_times, err, err_size);
+  return st;
+}
