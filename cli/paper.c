@@ -29,15 +29,17 @@ typedef struct {
   double flow;    /* m/s along x */
   int landing;    /* Ex. 3 */
   int partner;    /* index of the run it is compared with (-1: none) */
+  const char *label; /* short name in figure titles and legends */
 } paper_case;
 
 static const paper_case cases[] = {
-    {"ex1_free_vacuum", "Ex. 1 free oscillation, no fluid", 1, 0, 0.0, 0, -1},
-    {"ex1_free_water", "Ex. 1 free oscillation in still water", 1, 1, 0.0, 0, 0},
-    {"ex2_water_still", "Ex. 2 water at rest", 2, 1, 0.0, 0, -1},
-    {"ex2_water_3ms", "Ex. 2 water at 3 m/s along x", 2, 1, 3.0, 0, 2},
-    {"ex3_landing_vacuum", "Ex. 3 landing from 1 m, no fluid", 3, 0, 0.0, 1, -1},
-    {"ex3_landing_water", "Ex. 3 landing from 1 m in water", 3, 1, 0.0, 1, 4},
+    {"ex1_free_vacuum", "Ex. 1 free oscillation, no fluid", 1, 0, 0.0, 0, -1, "Ex. 1 no fluid"},
+    {"ex1_free_water", "Ex. 1 free oscillation in still water", 1, 1, 0.0, 0, 0, "Ex. 1 water"},
+    {"ex2_water_still", "Ex. 2 water at rest", 2, 1, 0.0, 0, -1, "Ex. 2 still water"},
+    {"ex2_water_3ms", "Ex. 2 water at 3 m/s along x", 2, 1, 3.0, 0, 2, "Ex. 2 3 m/s"},
+    {"ex3_landing_vacuum", "Ex. 3 landing from 1 m, no fluid", 3, 0, 0.0, 1, -1,
+     "Ex. 3 no fluid"},
+    {"ex3_landing_water", "Ex. 3 landing from 1 m in water", 3, 1, 0.0, 1, 4, "Ex. 3 water"},
 };
 #define NCASES (int)(sizeof cases / sizeof cases[0])
 
@@ -416,13 +418,13 @@ int cmd_paper(int argc, char **argv) {
       memset(&req, 0, sizeof req);
       req.dir = sub;
       req.run = &traj[c];
-      req.label = cases[c].title;
+      req.label = cases[c].label;
       req.model = models[c];
       if (cases[c].partner >= 0) {
         req.compare = &traj[cases[c].partner];
-        req.label2 = cases[cases[c].partner].title;
+        req.label2 = cases[cases[c].partner].label;
       }
-      tsgi_run_plot_result pr;
+      static tsgi_run_plot_result pr; /* large: keep it off the stack */
       if (tsgi_plot_run(&req, &pr, err, sizeof err)) {
         fprintf(stderr, "tsgflow paper: figures of %s: %s\n", cases[c].name, err);
         code = EXIT_INTERNAL;
@@ -491,6 +493,12 @@ int cmd_paper(int argc, char **argv) {
               res[0].stats.max_bar_length_error, res[1].stats.max_bar_length_error);
       fprintf(f, "| max fixed-node error | %.2e m | %.2e m | Fig. 4 |\n\n",
               res[0].stats.max_constraint_error, res[1].stats.max_constraint_error);
+      fprintf(f, "The fixed-node error is exactly zero: fixed coordinates are not integrated "
+                 "at all but restored from P†d (eq. 59), so the paper's Fig. 4 round-off "
+                 "(about 1e-15 m) does not arise. The bar-length error grows with the "
+                 "integration error (dp45 at rtol %g), well below the paper's Fig. 3 "
+                 "level; `--project` removes it (tests/integration/test_projection.c).\n\n",
+              models[0]->sim.rtol);
       double ratio = w->period / v->period;
       double pred = NAN, fv = NAN, fw = NAN;
       int mode = -1;
