@@ -496,8 +496,8 @@ int cmd_paper(int argc, char **argv) {
       fprintf(f, "The fixed-node error is exactly zero: fixed coordinates are not integrated "
                  "at all but restored from P†d (eq. 59), so the paper's Fig. 4 round-off "
                  "(about 1e-15 m) does not arise. The bar-length error grows with the "
-                 "integration error (dp45 at rtol %g, the paper's Fig. 3 shows the same "
-                 "kind of drift); `--project` removes it "
+                 "integration error (dp45 at rtol %g, the paper's Fig. 3 plots the same "
+                 "quantity); `--project` removes it "
                  "(tests/integration/test_projection.c).\n\n",
               models[0]->sim.rtol);
       double ratio = w->period / v->period;
