@@ -16,6 +16,10 @@
  *    semi-definite), the condition P n̈ = 0 gives (P G Pᵀ) tc = −P M⁻¹ φ, an np×np sparse
  *    system factorised by KLU (symbolic analysis once, numeric factorisation per call).
  * All three give the same n̈ = P⊥ n̈c; the reduced accelerations are P⊥ᵀ n̈.
+ * TSG_SOLVER_AUTO takes the sparse path for every constrained model: its cost is linear
+ * in the number of bars and it is already ~18 times cheaper than the dense LU on the
+ * 3-bar prism (docs/numerics.md, bench/). The dense paths stay for checks and for their
+ * condition estimates.
  */
 #include "dynamics/dynamics.h"
 
@@ -44,6 +48,7 @@ struct tsgi_dyn {
   /* sparse path */
   int nnz;
   int *Sp, *Si, *slot_start, *slots;
+  signed char *row_loc; /* 2 per (bar, row) entry: local coordinate of plus / minus, or −1 */
   double *Sx, *rhs;
   klu_symbolic *sym;
   klu_numeric *num;
@@ -60,16 +65,25 @@ void tsgi_expand(const tsg_model *m, const double *q, double *n, int velocity) {
 void tsgi_reduce(const tsg_model *m, const double *n, double *q, int velocity) {
   for (int k = 0; k < m->nr; k++) {
     double s = 0;
-    for (int p = m->class_start[k]; p < m->class_start[k + 1]; p++) s += n[m->class_coords[p]];
+    for (int p = m->class_start[k]; p < m->class_start[k + 1]; p++)
+      s += n[m->class_coords[p]];
     q[k] = s * m->class_w[k];
   }
   (void)velocity; /* free classes hold no fixed part: P†d vanishes on them */
 }
 
-tsg_solver tsgi_dyn_solver(const tsgi_dyn *d) { return d->solver; }
-const double *tsgi_dyn_tc(const tsgi_dyn *d) { return d->tc; }
-tsgi_power tsgi_dyn_power(const tsgi_dyn *d) { return d->power; }
-double tsgi_dyn_rcond(const tsgi_dyn *d) { return d->rcond; }
+tsg_solver tsgi_dyn_solver(const tsgi_dyn *d) {
+  return d->solver;
+}
+const double *tsgi_dyn_tc(const tsgi_dyn *d) {
+  return d->tc;
+}
+tsgi_power tsgi_dyn_power(const tsgi_dyn *d) {
+  return d->power;
+}
+double tsgi_dyn_rcond(const tsgi_dyn *d) {
+  return d->rcond;
+}
 
 void tsgi_dyn_destroy(tsgi_dyn **pd) {
   if (!pd || !*pd) return;
@@ -98,6 +112,7 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
   free(d->Si);
   free(d->slot_start);
   free(d->slots);
+  free(d->row_loc);
   free(d->Sx);
   free(d->rhs);
   if (d->num) klu_free_numeric(&d->num, &d->common);
@@ -106,60 +121,83 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
   *pd = NULL;
 }
 
-static int cmp_pair(const void *a, const void *b) {
-  const int *x = a, *y = b;
-  if (x[0] != y[0]) return x[0] < y[0] ? -1 : 1;
-  return x[1] < y[1] ? -1 : x[1] > y[1];
-}
-
-/* Sparsity of S = P G Pᵀ: rows a, b interact when they touch a common bar. */
+/* Sparsity of S = P G Pᵀ: rows a, b interact when they touch a common bar. Built in time
+ * linear in the number of (bar, row, row) triples: the rows of each column are gathered
+ * bar by bar and sorted in place (a column holds a handful of rows), so the pattern is the
+ * same sorted CSC a global sort of the pairs would give. */
 static tsg_status build_sparse(tsgi_dyn *d) {
+  const tsg_model *m = d->m;
   const int nb = d->nb, np = d->np;
   long npairs = 0;
   for (int i = 0; i < nb; i++) {
     long k = d->bar_row_start[i + 1] - d->bar_row_start[i];
     npairs += k * k;
   }
-  int *pairs = malloc(sizeof(int) * 2 * (size_t)(npairs + 1));
+  if (npairs > 2147483647L) return TSG_ERR_TOO_LARGE;
+  int nent = d->bar_row_start[nb];
   d->slot_start = malloc(sizeof(int) * ((size_t)nb + 1));
   d->slots = malloc(sizeof(int) * (size_t)(npairs + 1));
-  d->Sp = malloc(sizeof(int) * ((size_t)np + 1));
+  d->row_loc = malloc(2 * ((size_t)nent + 1));
+  d->Sp = calloc((size_t)np + 1, sizeof(int));
   d->rhs = malloc(sizeof(double) * ((size_t)np + 1));
-  if (!pairs || !d->slot_start || !d->slots || !d->Sp || !d->rhs) {
-    free(pairs);
+  /* candidate rows of each column, with duplicates: column b gets, for every bar that row
+     b touches, the rows touching that bar */
+  int *cstart = calloc((size_t)np + 1, sizeof(int)), *cfill = NULL, *crow = NULL;
+  if (!d->slot_start || !d->slots || !d->row_loc || !d->Sp || !d->rhs || !cstart) {
+    free(cstart);
     return TSG_ERR_NOMEM;
   }
-  long q = 0;
+  for (int i = 0; i < nb; i++) {
+    int k = d->bar_row_start[i + 1] - d->bar_row_start[i];
+    for (int s = d->bar_row_start[i]; s < d->bar_row_start[i + 1]; s++)
+      cstart[d->bar_rows[s] + 1] += k;
+  }
+  for (int b = 0; b < np; b++)
+    cstart[b + 1] += cstart[b];
+  cfill = malloc(sizeof(int) * ((size_t)np + 1));
+  crow = malloc(sizeof(int) * (size_t)(npairs + 1));
+  if (!cfill || !crow) {
+    free(cstart);
+    free(cfill);
+    free(crow);
+    return TSG_ERR_NOMEM;
+  }
+  memcpy(cfill, cstart, sizeof(int) * (size_t)np);
   for (int i = 0; i < nb; i++)
-    for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++)
-      for (int s = d->bar_row_start[i]; s < d->bar_row_start[i + 1]; s++) {
-        pairs[2 * q] = d->bar_rows[s];     /* column b */
-        pairs[2 * q + 1] = d->bar_rows[p]; /* row a */
-        q++;
-      }
-  qsort(pairs, (size_t)npairs, 2 * sizeof(int), cmp_pair);
-  long nnz = 0;
-  for (long k = 0; k < npairs; k++)
-    if (k == 0 || cmp_pair(pairs + 2 * k, pairs + 2 * (k - 1))) {
-      pairs[2 * nnz] = pairs[2 * k];
-      pairs[2 * nnz + 1] = pairs[2 * k + 1];
-      nnz++;
+    for (int s = d->bar_row_start[i]; s < d->bar_row_start[i + 1]; s++) {
+      int b = d->bar_rows[s];
+      for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++)
+        crow[cfill[b]++] = d->bar_rows[p];
     }
+  /* sort each column's rows (insertion sort: few per column) and drop duplicates */
+  long nnz = 0;
+  for (int b = 0; b < np; b++) {
+    int lo = cstart[b], hi = cstart[b + 1];
+    for (int x = lo + 1; x < hi; x++) {
+      int v = crow[x], y = x - 1;
+      while (y >= lo && crow[y] > v) {
+        crow[y + 1] = crow[y];
+        y--;
+      }
+      crow[y + 1] = v;
+    }
+    for (int x = lo; x < hi; x++)
+      if (x == lo || crow[x] != crow[x - 1]) crow[nnz++] = crow[x];
+    d->Sp[b + 1] = (int)nnz;
+  }
+  free(cstart);
+  free(cfill);
   d->nnz = (int)nnz;
   d->Si = malloc(sizeof(int) * (size_t)(nnz + 1));
   d->Sx = malloc(sizeof(double) * (size_t)(nnz + 1));
   if (!d->Si || !d->Sx) {
-    free(pairs);
+    free(crow);
     return TSG_ERR_NOMEM;
   }
-  memset(d->Sp, 0, sizeof(int) * ((size_t)np + 1));
-  for (long k = 0; k < nnz; k++) {
-    d->Sp[pairs[2 * k] + 1]++;
-    d->Si[k] = pairs[2 * k + 1];
-  }
-  for (int j = 0; j < np; j++) d->Sp[j + 1] += d->Sp[j];
+  memcpy(d->Si, crow, sizeof(int) * (size_t)nnz);
+  free(crow);
   /* slot of each (bar, a, b) entry, in the order the assembly loops visit them */
-  q = 0;
+  long q = 0;
   for (int i = 0; i < nb; i++) {
     d->slot_start[i] = (int)q;
     for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++)
@@ -168,14 +206,22 @@ static tsg_status build_sparse(tsgi_dyn *d) {
         int lo = d->Sp[b], hi = d->Sp[b + 1] - 1;
         while (lo < hi) {
           int mid = (lo + hi) / 2;
-          if (d->Si[mid] < a) lo = mid + 1;
-          else hi = mid;
+          if (d->Si[mid] < a)
+            lo = mid + 1;
+          else
+            hi = mid;
         }
         d->slots[q++] = lo;
       }
+    /* where each row meets this bar: local coordinates of its +1 and −1 entries */
+    for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
+      const tsg_prow *r = &m->prow[d->bar_rows[p]];
+      int cp = r->plus, cm = r->minus;
+      d->row_loc[2 * p] = (signed char)(cp >= 0 && cp / 6 == i ? cp - 6 * i : -1);
+      d->row_loc[2 * p + 1] = (signed char)(cm >= 0 && cm / 6 == i ? cm - 6 * i : -1);
+    }
   }
   d->slot_start[nb] = (int)q;
-  free(pairs);
   klu_defaults(&d->common);
   d->sym = klu_analyze(np, d->Sp, d->Si, &d->common);
   if (!d->sym) return TSG_ERR_NOMEM;
@@ -193,8 +239,10 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   d->nc = m->ncoord;
   d->nr = m->nr;
   d->np = m->np;
-  if (d->np == 0) solver = TSG_SOLVER_AUTO; /* closed form */
-  else if (solver == TSG_SOLVER_AUTO) solver = d->nb <= 64 ? TSG_SOLVER_LU : TSG_SOLVER_SPARSE;
+  if (d->np == 0)
+    solver = TSG_SOLVER_AUTO; /* closed form */
+  else if (solver == TSG_SOLVER_AUTO)
+    solver = TSG_SOLVER_SPARSE; /* fastest at every size */
   d->solver = solver;
   size_t nc = (size_t)d->nc, n3 = 3 * (size_t)d->nb;
   d->f = malloc(sizeof(double) * nc);
@@ -208,23 +256,26 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   d->Fb = malloc(sizeof(double) * n3);
   d->tc = calloc((size_t)d->np + 1, sizeof(double));
   tsg_status st = TSG_OK;
-  if (!d->f || !d->acc || !d->fc || !d->omega || !d->tau || !d->tau_fluid || !d->fR ||
-      !d->Fr || !d->Fb || !d->tc)
+  if (!d->f || !d->acc || !d->fc || !d->omega || !d->tau || !d->tau_fluid || !d->fR || !d->Fr ||
+      !d->Fb || !d->tc)
     st = TSG_ERR_NOMEM;
   if (!st && d->np > 0) {
     /* rows touching each bar */
     d->bar_row_start = calloc((size_t)d->nb + 1, sizeof(int));
     d->bar_rows = malloc(sizeof(int) * 2 * ((size_t)d->np + 1));
-    if (!d->bar_row_start || !d->bar_rows) st = TSG_ERR_NOMEM;
+    if (!d->bar_row_start || !d->bar_rows)
+      st = TSG_ERR_NOMEM;
     else {
       for (int a = 0; a < d->np; a++) {
         int ba = m->prow[a].plus / 6, bm = m->prow[a].minus >= 0 ? m->prow[a].minus / 6 : -1;
         d->bar_row_start[ba + 1]++;
         if (bm >= 0 && bm != ba) d->bar_row_start[bm + 1]++;
       }
-      for (int i = 0; i < d->nb; i++) d->bar_row_start[i + 1] += d->bar_row_start[i];
+      for (int i = 0; i < d->nb; i++)
+        d->bar_row_start[i + 1] += d->bar_row_start[i];
       int *fill = calloc((size_t)d->nb + 1, sizeof(int));
-      if (!fill) st = TSG_ERR_NOMEM;
+      if (!fill)
+        st = TSG_ERR_NOMEM;
       else {
         for (int a = 0; a < d->np; a++) {
           int ba = m->prow[a].plus / 6, bm = m->prow[a].minus >= 0 ? m->prow[a].minus / 6 : -1;
@@ -237,7 +288,8 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   }
   if (!st && (solver == TSG_SOLVER_LU || solver == TSG_SOLVER_PI)) {
     double ncd = (double)nc;
-    if (ncd * ncd * 8.0 * 3 > 4e9) st = TSG_ERR_TOO_LARGE; /* dense paths are for small models */
+    if (ncd * ncd * 8.0 * 3 > 4e9)
+      st = TSG_ERR_TOO_LARGE; /* dense paths are for small models */
     else {
       d->A = malloc(sizeof(double) * nc * nc);
       d->AF = malloc(sizeof(double) * nc * nc);
@@ -368,7 +420,8 @@ static void build_dense(tsgi_dyn *d, const double *n) {
       for (int r = 0; r < 3; r++) {
         double s = 0;
         for (int c = 0; c < 3; c++)
-          s += mi[3 * r + c] * ((e == 0 ? a[c] : a[3 + c]) / 3.0 + (e == 0 ? a[3 + c] : a[c]) / 6.0);
+          s +=
+              mi[3 * r + c] * ((e == 0 ? a[c] : a[3 + c]) / 3.0 + (e == 0 ? a[3 + c] : a[c]) / 6.0);
         d->phi[6 * i + 3 * e + r] = s;
       }
     /* columns of M P⊥ for coordinates of this bar */
@@ -393,7 +446,8 @@ static void build_dense(tsgi_dyn *d, const double *n) {
         int lc = c - 6 * i, e = lc / 3, k = lc % 3;
         for (int e2 = 0; e2 < 2; e2++)
           for (int r = 0; r < 3; r++) {
-            double Dv = (e2 == e && r == k ? 1.0 : 0.0) - 0.5 * (e2 == e ? 1.0 : -1.0) * Dl[3 * r + k];
+            double Dv =
+                (e2 == e && r == k ? 1.0 : 0.0) - 0.5 * (e2 == e ? 1.0 : -1.0) * Dl[3 * r + k];
             d->A[(size_t)(nr + a2) * nc + (size_t)(6 * i + 3 * e2 + r)] -= sg * Dv;
           }
       }
@@ -410,9 +464,8 @@ static tsg_status solve_dense(tsgi_dyn *d, const double *n, double *ndd, double 
   if (d->solver == TSG_SOLVER_LU) {
     char equed = 'N';
     double rcond = 0, ferr = 0, berr = 0, rpiv = 0;
-    info = LAPACKE_dgesvx(LAPACK_COL_MAJOR, 'E', 'N', nc, 1, d->A, nc, d->AF, nc, d->ipiv,
-                          &equed, d->Rs, d->Cs, d->phi, nc, d->x, nc, &rcond, &ferr, &berr,
-                          &rpiv);
+    info = LAPACKE_dgesvx(LAPACK_COL_MAJOR, 'E', 'N', nc, 1, d->A, nc, d->AF, nc, d->ipiv, &equed,
+                          d->Rs, d->Cs, d->phi, nc, d->x, nc, &rcond, &ferr, &berr, &rpiv);
     d->rcond = rcond;
     if (info != 0 && info != nc + 1) return TSG_ERR_SINGULAR;
     if (!(rcond > 1e-15)) return TSG_ERR_SINGULAR;
@@ -421,7 +474,8 @@ static tsg_status solve_dense(tsgi_dyn *d, const double *n, double *ndd, double 
     for (int j = 0; j < nc; j++)
       for (int i = 0; i <= j; i++) {
         double s = 0;
-        for (int k = 0; k < nc; k++) s += d->A[(size_t)k * nc + i] * d->A[(size_t)k * nc + j];
+        for (int k = 0; k < nc; k++)
+          s += d->A[(size_t)k * nc + i] * d->A[(size_t)k * nc + j];
         d->Pi[(size_t)j * nc + i] = d->Pi[(size_t)i * nc + j] = s;
       }
     double anorm = LAPACKE_dlansy(LAPACK_COL_MAJOR, '1', 'U', nc, d->Pi, nc);
@@ -434,7 +488,8 @@ static tsg_status solve_dense(tsgi_dyn *d, const double *n, double *ndd, double 
     if (info != 0) return TSG_ERR_SINGULAR;
     for (int j = 0; j < nc; j++) {
       double s = 0;
-      for (int k = 0; k < nc; k++) s += d->A[(size_t)j * nc + k] * d->phi[k];
+      for (int k = 0; k < nc; k++)
+        s += d->A[(size_t)j * nc + k] * d->phi[k];
       d->x[j] = s;
     }
   }
@@ -461,17 +516,15 @@ static tsg_status solve_sparse(tsgi_dyn *d, const double *n, double *ndd, double
                 Minv[3 * r + c] + (e == e2 ? 1.0 : -1.0) * H3[3 * r + c];
     int s0 = d->bar_row_start[i], s1 = d->bar_row_start[i + 1], k = d->slot_start[i];
     for (int p = s0; p < s1; p++) {
-      const tsg_prow *ra = &m->prow[d->bar_rows[p]];
+      const signed char *la = d->row_loc + 2 * p;
       for (int s = s0; s < s1; s++, k++) {
-        const tsg_prow *rb = &m->prow[d->bar_rows[s]];
+        const signed char *lb = d->row_loc + 2 * s;
         double v = 0;
         for (int sa = 0; sa < 2; sa++) {
-          int ca = sa ? ra->minus : ra->plus;
-          if (ca < 0 || ca / 6 != i) continue;
+          if (la[sa] < 0) continue;
           for (int sb = 0; sb < 2; sb++) {
-            int cb = sb ? rb->minus : rb->plus;
-            if (cb < 0 || cb / 6 != i) continue;
-            v += (sa ? -1.0 : 1.0) * (sb ? -1.0 : 1.0) * G[6 * (ca - 6 * i) + (cb - 6 * i)];
+            if (lb[sb] < 0) continue;
+            v += (sa ? -1.0 : 1.0) * (sb ? -1.0 : 1.0) * G[6 * la[sa] + lb[sb]];
           }
         }
         d->Sx[d->slots[k]] += v;
@@ -489,6 +542,9 @@ static tsg_status solve_sparse(tsgi_dyn *d, const double *n, double *ndd, double
   }
   if (!d->num) d->num = klu_factor(d->Sp, d->Si, d->Sx, d->sym, &d->common);
   if (!d->num || d->common.status != KLU_OK) return TSG_ERR_SINGULAR;
+  /* a numerically singular S (redundant constraints) has a tiny pivot rather than a zero
+     one: the ratio of the smallest to the largest pivot tells (O(np), no solve) */
+  if (!klu_rcond(d->sym, d->num, &d->common) || !(d->common.rcond > 1e-13)) return TSG_ERR_SINGULAR;
   if (!klu_solve(d->sym, d->num, np, 1, d->rhs, &d->common)) return TSG_ERR_SINGULAR;
   memcpy(d->tc, d->rhs, sizeof(double) * (size_t)np);
   memset(d->fc, 0, sizeof(double) * (size_t)d->nc);
@@ -501,7 +557,8 @@ static tsg_status solve_sparse(tsgi_dyn *d, const double *n, double *ndd, double
     v3_sub(n + 6 * i + 3, n + 6 * i, b);
     double inv_l2 = 1.0 / v3_dot(b, b);
     bar_accel_from_forces(b, inv_l2, m->mb[i], m->mA[i], d->fc + 6 * i, add);
-    for (int k = 0; k < 6; k++) d->acc[6 * i + k] += add[k];
+    for (int k = 0; k < 6; k++)
+      d->acc[6 * i + k] += add[k];
   }
   if (ndd) memcpy(ndd, d->acc, sizeof(double) * (size_t)d->nc);
   if (qdd) tsgi_reduce(m, d->acc, qdd, 1);
