@@ -1,6 +1,6 @@
 # Benchmarks (option TSG_BUILD_BENCH; `make bench` builds build-bench in Release and runs
 # bench/run.sh). They link the static library and may include private headers from src/.
-set(TSG_BENCH_PROGRAMS bench_scale)
+set(TSG_BENCH_PROGRAMS bench_scale bench_ex1)
 foreach(name ${TSG_BENCH_PROGRAMS})
   add_executable(${name} ${name}.c)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

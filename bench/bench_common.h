@@ -124,4 +124,54 @@ static inline void bench_add_loads(tsg_model *m) {
   }
 }
 
+/* Simulate @p m with options @p o to each of the @p nt times t[k] and store the positions
+ * of the 1-based nodes node_lo..node_hi at those times in out (nt × 3 × count). Returns
+ * the wall time in seconds (< 0 on failure, with the reason on stderr); *steps may be
+ * NULL. */
+static inline double bench_trajectory(const tsg_model *m, const tsg_sim_options *o, const double *t,
+                                      int nt, int node_lo, int node_hi, double *out, long *steps) {
+  tsg_sim *s = NULL;
+  char err[512];
+  double *x = malloc(sizeof(double) * 3 * (size_t)m->n_nodes);
+  if (!x) return -1;
+  double w0 = bench_now();
+  if (tsg_sim_create(m, o, &s, err, sizeof err)) {
+    fprintf(stderr, "bench: %s\n", err);
+    free(x);
+    return -1;
+  }
+  const int cnt = node_hi - node_lo + 1;
+  for (int k = 0; k < nt; k++) {
+    if (tsg_sim_advance(s, t[k])) {
+      fprintf(stderr, "bench: %s\n", tsg_sim_error(s));
+      tsg_sim_destroy(&s);
+      free(x);
+      return -1;
+    }
+    tsg_sim_get_state(s, x, NULL);
+    memcpy(out + (size_t)k * 3 * (size_t)cnt, x + 3 * (node_lo - 1),
+           sizeof(double) * 3 * (size_t)cnt);
+  }
+  double wall = bench_now() - w0;
+  if (steps) {
+    tsg_stats st;
+    tsg_sim_get_stats(s, &st);
+    *steps = st.steps;
+  }
+  tsg_sim_destroy(&s);
+  free(x);
+  return wall;
+}
+
+/* Largest distance (m) between two trajectories of @p npts points each. */
+static inline double bench_max_dist(const double *a, const double *b, long npts) {
+  double e = 0;
+  for (long k = 0; k < npts; k++) {
+    double d0 = a[3 * k] - b[3 * k], d1 = a[3 * k + 1] - b[3 * k + 1],
+           d2 = a[3 * k + 2] - b[3 * k + 2];
+    e = fmax(e, sqrt(d0 * d0 + d1 * d1 + d2 * d2));
+  }
+  return e;
+}
+
 #endif

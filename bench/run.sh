@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# Run the benchmarks of a build dir (configured with -DTSG_BUILD_BENCH=ON, Release) and
+# print one table; record it in bench/results/<machine>.md and .csv.
+#
+#   bash bench/run.sh BUILD_DIR
+#
+# Environment: TSG_BENCH_MACHINE names the machine (default: arch-cores-cpu model),
+# TSG_BENCH_QUICK=1 runs the small sizes only (a smoke test, nothing recorded),
+# TSG_BENCH_OMP_BUILD=DIR also times an OpenMP build of the same sources (its bench dir).
+# Heavy runs go one at a time: the machine may have only two cores.
+set -euo pipefail
+BUILD=${1:?usage: bench/run.sh BUILD_DIR}
+SRC=$(cd "$(dirname "$0")/.." && pwd)
+BIN=$BUILD/bench
+[ -x "$BIN/bench_scale" ] || { echo "bench/run.sh: $BIN/bench_scale not built" >&2; exit 1; }
+
+cpu=$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | sed 's/.*: //' || echo unknown)
+slug=$(echo "$cpu" | tr 'A-Z' 'a-z' | sed 's/([^)]*)//g; s/[^a-z0-9]\+/-/g; s/^-//; s/-$//' | cut -c1-32)
+MACHINE=${TSG_BENCH_MACHINE:-$(uname -m)-$(nproc)cpu-$slug}
+QUICK=${TSG_BENCH_QUICK:-0}
+OUT=$BUILD/bench-results
+mkdir -p "$OUT"
+CSV=$OUT/$MACHINE.csv
+MD=$OUT/$MACHINE.md
+if [ "$QUICK" = 1 ]; then SIZES="3 30 99 300"; else SIZES="3 30 99 300 999 3000 9999 30000"; fi
+
+echo "bench: machine $MACHINE ($cpu, $(nproc) cores); load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+start=$(date +%s)
+
+# ---- 1. cost against size --------------------------------------------------------------
+"$BIN/bench_scale" tower1 3 --no-sim --header | head -1 >"$CSV"
+sim_time() { # simulated interval: 1 s up to 3,000 bars, then shorter (scaled to 1 s)
+  awk -v b="$1" 'BEGIN { t = 3000 / b; if (t > 1) t = 1; if (t < 0.1) t = 0.1; print t }'
+}
+for kind in tower1 tower2 grid; do
+  for b in $SIZES; do
+    "$BIN/bench_scale" "$kind" "$b" --sim-time "$(sim_time "$b")" | tee -a "$CSV" >/dev/null
+    echo "  $kind $b bars done ($(($(date +%s) - start)) s)"
+  done
+done
+# the dense paths for comparison, on small constrained models
+for b in 3 30; do
+  for s in lu pi; do
+    "$BIN/bench_scale" tower2 "$b" --solver "$s" --sim-time 1 | sed "s/^tower2,/tower2-$s,/" >>"$CSV"
+  done
+done
+
+# ---- 2. a 3,000-bar class-2 tower in water: 1 s from rest, not scaled ------------------
+if [ "$QUICK" = 1 ]; then T3K=$("$BIN/bench_scale" tower2 300 --warmup 0 --sim-time 1)
+else T3K=$("$BIN/bench_scale" tower2 3000 --warmup 0 --sim-time 1); fi
+
+# ---- 3. Ex. 1 in water at 1e-6 m -------------------------------------------------------
+EX1=$OUT/ex1.csv
+"$BIN/bench_ex1" --repeats 7 >"$EX1"
+
+# ---- 4. OpenMP build, if asked -----------------------------------------------------------
+OMP=""
+if [ -n "${TSG_BENCH_OMP_BUILD:-}" ] && [ -x "$TSG_BENCH_OMP_BUILD/bench_scale" ]; then
+  for kind in tower1 tower2; do
+    for b in 3000 30000; do
+      one=$(OMP_NUM_THREADS=1 "$TSG_BENCH_OMP_BUILD/bench_scale" "$kind" "$b" --no-sim --rhs-repeat 0.1 | cut -d, -f8)
+      two=$(OMP_NUM_THREADS=2 "$TSG_BENCH_OMP_BUILD/bench_scale" "$kind" "$b" --no-sim --rhs-repeat 0.1 | cut -d, -f8)
+      ser=$("$BIN/bench_scale" "$kind" "$b" --no-sim --rhs-repeat 0.1 | cut -d, -f8)
+      OMP+="| $kind | $b | $ser | $one | $two | $(awk -v a="$ser" -v b="$two" 'BEGIN{printf "%.2f", a/b}') |"$'\n'
+    done
+  done
+fi
+
+# ---- 5. MuJoCo side by side ------------------------------------------------------------
+MJ=""
+if [ -x "$BIN/mujoco_compare" ]; then
+  MJ=$("$BIN/mujoco_compare" $([ "$QUICK" = 1 ] && echo --quick) 2>&1) || MJ="mujoco_compare failed: $MJ"
+fi
+
+# ---- the table ---------------------------------------------------------------------------
+fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30000
+  awk -F, -v k="$1" -v col="$2" 'NR > 1 && $1 == k && $2 >= 30 && $2 <= 30000 && $col > 0 {
+      x = log($2); y = log($col); n++; sx += x; sy += y; sxx += x * x; sxy += x * y }
+    END { if (n >= 2) printf "%.3f", (n * sxy - sx * sy) / (n * sxx - sx * sx); else printf "n/a" }' "$CSV"
+}
+{
+  echo "# tsgflow benchmarks on $MACHINE"
+  echo
+  echo "$cpu, $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo); $(date -u +%Y-%m-%d);"
+  echo "commit $(git -C "$SRC" rev-parse --short HEAD 2>/dev/null || echo unknown); load average before the run: see above;"
+  echo "written by \`make bench\` (bench/run.sh). Times: rhs = median CPU time of one tsgi_dyn_eval();"
+  echo "sim = tsg_sim_advance, dp45, rtol 1e-6, atol 1e-8, per simulated second (CPU and wall),"
+  echo "measured over [0.01 s, 0.01 s + T] and scaled by 1/T; memory = peak RSS of the process."
+  echo
+  echo "## Cost against size (water, pseudo-random loads, see bench/bench_common.h)"
+  echo
+  echo "| model | bars | strings | rows of P | solver | rhs (µs) | rhs per bar (ns) | T (s) | steps/s | sim CPU per s (s) | sim wall per s (s) | peak RSS (MB) |"
+  echo "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|"
+  awk -F, 'NR > 1 { printf "| %s | %d | %d | %d | %s | %.2f | %.0f | %g | %.0f | %.4g | %.4g | %.1f |\n",
+      $1, $2, $3, $4, $5, $7, $7 * 1000 / $2, $11, $14 / $11, $17, $16, $18 }' "$CSV"
+  echo
+  echo "Fitted exponents p of cost ∝ bars^p (least squares of log cost against log bars, 30 to 30,000 bars):"
+  echo
+  echo "| model | rhs | sim CPU per simulated second | sim wall per simulated second |"
+  echo "|---|---:|---:|---:|"
+  for kind in tower1 tower2 grid; do
+    echo "| $kind | $(fit "$kind" 7) | $(fit "$kind" 17) | $(fit "$kind" 16) |"
+  done
+  echo
+  echo "## A class-2 tower in water, 1 s simulated from rest (not scaled)"
+  echo
+  echo "$T3K" | awk -F, '{ printf "%d bars, %d constraint rows, solver %s: %.2f s wall (%.2f s CPU) for 1 s, %d steps, %d rhs evaluations, set-up %.3f s, peak RSS %.1f MB\n",
+      $2, $4, $5, $12, $13, $14, $15, $6 + $9, $18 }'
+  echo
+  echo "## The paper's Ex. 1 in water: 5 s at 1e-6 m on nodes 4–6"
+  echo
+  grep '^reference\|^motion' "$EX1" | awk -F, '/^reference/ { printf "Reference: Fehlberg 7(8), rtol 1e-12, atol 1e-14 (%d steps); Dormand-Prince at the same tolerances differs from it by %s m.\n", $6, $5 }
+      /^motion/ { printf "Motion of nodes 4-6: %s.\n", $3 }'
+  echo
+  echo "| method | loosest rtol (atol = rtol/100) | max error nodes 4–6 (m) | steps | wall, median of 7 (ms) |"
+  echo "|---|---:|---:|---:|---:|"
+  awk -F, '$1 == "ex1" { printf "| %s | %s | %s | %s | %.2f |\n", $2, $3, $5, $6, $7 * 1000 }' "$EX1"
+  echo
+  echo "Scan (one run each): method, rtol, max error (m), steps, wall (s)"
+  echo
+  echo '```'
+  awk -F, '$1 == "scan" { printf "%-10s %-9s %-9s %6d %8.4f\n", $2, $3, $5, $6, $7 }' "$EX1"
+  echo '```'
+  if [ -n "$OMP" ]; then
+    echo
+    echo "## OpenMP (median wall time of one rhs, µs: serial build, OpenMP build with 1 and 2 threads)"
+    echo
+    echo "| model | bars | serial | omp 1 thread | omp 2 threads | speed-up |"
+    echo "|---|---:|---:|---:|---:|---:|"
+    printf "%s" "$OMP"
+  fi
+  if [ -n "$MJ" ]; then
+    echo
+    echo "## Side by side with MuJoCo (bench/mujoco_compare.c)"
+    echo
+    echo "$MJ"
+  fi
+  echo
+  echo "Total benchmark time: $(($(date +%s) - start)) s."
+} >"$MD"
+cat "$MD"
+if [ "$QUICK" != 1 ]; then
+  mkdir -p "$SRC/bench/results"
+  cp "$MD" "$CSV" "$SRC/bench/results/"
+  echo "bench: recorded in bench/results/$MACHINE.md and .csv"
+fi
