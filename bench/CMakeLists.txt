@@ -15,7 +15,7 @@ endforeach()
 
 # Side by side with MuJoCo, only where Debian's libmujoco-dev (or another MuJoCo) is found.
 find_package(mujoco QUIET)
-if(mujoco_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_compare.c)
+if(mujoco_FOUND)
   add_executable(mujoco_compare mujoco_compare.c)
   target_include_directories(mujoco_compare PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(mujoco_compare PRIVATE ${TSG_WARN})
