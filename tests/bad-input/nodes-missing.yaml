@@ -1,0 +1,8 @@
+# no nodes key
+format: tsgflow/1
+bars:
+  - {nodes: [1, 2], mass: 1, diameter: 0.01}
+  - {nodes: [3, 4], mass: 1, diameter: 0.01}
+strings:
+  - {nodes: [1, 3], stiffness: 100}
+  - {nodes: [2, 4], stiffness: 100, damping: 0.1}
