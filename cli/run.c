@@ -197,6 +197,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   if (cli_mkdir_p(a->outdir)) {
     fprintf(stderr, "%s: error: cannot create output directory: %s\n", a->outdir,
             strerror(errno));
+    free(ever);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
   }

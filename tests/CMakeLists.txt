@@ -17,10 +17,15 @@ foreach(src ${TSG_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300)
 endforeach()
 
+string(REPLACE ";" " " TSG_SAN_FLAGS_STR "${TSG_SAN_FLAGS}")
 file(GLOB TSG_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${TSG_CLI_TESTS})
   get_filename_component(base ${script} NAME_WE)
   add_test(NAME cli_${base}
            COMMAND bash ${script} $<TARGET_FILE:tsgflow> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${base}.work)
   set_tests_properties(cli_${base} PROPERTIES TIMEOUT 300)
+  if(TSG_SANITIZE)
+    # scripts that compile against the library (install_consumer) need the same flags
+    set_tests_properties(cli_${base} PROPERTIES ENVIRONMENT "TSG_SANITIZE_FLAGS=${TSG_SAN_FLAGS_STR}")
+  endif()
 endforeach()

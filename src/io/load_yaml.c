@@ -1212,6 +1212,37 @@ typedef struct {
 } frame;
 
 /* Build the tree from libfyaml events. */
+/* The text of a one-line single-quoted scalar, unescaped ('' → ') from the source
+ * buffer into the arena. libfyaml 0.7.12 leaks memory when it unescapes such a scalar
+ * itself (a fuzz finding, tests/bad-input/bar-mass-quoted-escapes.yaml). NULL when the
+ * scalar spans lines (folding applies: libfyaml's own text is used then). */
+static const char *single_quoted_text(loader *L, struct fy_token *tok, const char *buf,
+                                      size_t len, size_t *tl) {
+  const struct fy_mark *a = fy_token_start_mark(tok), *b = fy_token_end_mark(tok);
+  if (!a || !b || b->input_pos > len || a->input_pos >= b->input_pos) return NULL;
+  /* libfyaml's start mark is after the opening quote for 0.7.12, at it for others:
+     find the opening quote at or just before the mark, and the closing one before the
+     end mark */
+  size_t s = a->input_pos, e = b->input_pos;
+  if (!(s > 0 && buf[s - 1] == '\'')) {
+    if (buf[s] != '\'') return NULL;
+    s++;
+  }
+  if (e > s && buf[e - 1] == '\'') e--;
+  else return NULL;
+  if (s > e || memchr(buf + s, '\n', e - s) || memchr(buf + s, '\r', e - s)) return NULL;
+  char *out = arena_alloc(L, e - s + 1);
+  if (!out) return NULL;
+  size_t k = 0;
+  for (size_t i = s; i < e; i++) {
+    out[k++] = buf[i];
+    if (buf[i] == '\'' && i + 1 < e && buf[i + 1] == '\'') i++;
+  }
+  out[k] = 0;
+  *tl = k;
+  return out;
+}
+
 static int parse_tree(loader *L, const char *buf, size_t len, int json) {
   struct fy_diag_cfg dc;
   fy_diag_cfg_default(&dc);
@@ -1278,7 +1309,10 @@ static int parse_tree(loader *L, const char *buf, size_t len, int json) {
              one), and libfyaml 0.7.12 can read uninitialised memory while formatting it
              (libfyaml issues #350, #371, #385): do not ask for it */
           n->block = style == FYSS_LITERAL || style == FYSS_FOLDED;
-          const char *tx = tok && !n->block ? fy_token_get_text(tok, &tl) : NULL;
+          const char *tx = NULL;
+          if (tok && style == FYSS_SINGLE_QUOTED)
+            tx = single_quoted_text(L, tok, buf, len, &tl);
+          if (!tx && tok && !n->block) tx = fy_token_get_text(tok, &tl);
           if (!tx) tl = 0;
           uintptr_t a = (uintptr_t)tx, b0 = (uintptr_t)buf;
           if (tl > 0 && !(a >= b0 && a - b0 <= len && tl <= len - (a - b0))) {

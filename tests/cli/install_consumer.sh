@@ -33,11 +33,14 @@ find_package(tsgflow REQUIRED)
 add_executable(consumer main.c)
 target_link_libraries(consumer PRIVATE tsgflow::tsgflow)
 C
-cmake -S "$work/consumer" -B "$work/consumer/build" -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/c.log" 2>&1 \
+# under the sanitizer build the consumers are built with the same flags
+san=$(echo "${TSG_SANITIZE_FLAGS:-}" | tr ';' ' ')
+cmake -S "$work/consumer" -B "$work/consumer/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+  -DCMAKE_C_FLAGS="$san" -DCMAKE_EXE_LINKER_FLAGS="$san" > "$work/c.log" 2>&1 \
   && cmake --build "$work/consumer/build" >> "$work/c.log" 2>&1; ok test $? -eq 0
 LD_LIBRARY_PATH="$work/prefix/lib:$work/prefix/lib/x86_64-linux-gnu" "$work/consumer/build/consumer" | grep -q "tsgflow .*: ok"; ok test $? -eq 0
 pc=$(find "$work/prefix" -name tsgflow.pc | head -1); ok test -n "$pc"
-PKG_CONFIG_PATH=$(dirname "$pc") cc "$work/consumer/main.c" -o "$work/consumer/pkg" \
+PKG_CONFIG_PATH=$(dirname "$pc") cc $san "$work/consumer/main.c" -o "$work/consumer/pkg" \
   $(PKG_CONFIG_PATH=$(dirname "$pc") pkg-config --cflags --libs tsgflow) 2>>"$work/c.log"; ok test $? -eq 0
 LD_LIBRARY_PATH=$(dirname "$(dirname "$pc")") "$work/consumer/pkg" | grep -q ": ok"; ok test $? -eq 0
 echo "$pass passed, $fail failed"
