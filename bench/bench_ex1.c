@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "bench_common.h"
+#include "dynamics/dynamics.h"
 
 #define NT 500 /* output times 0.01 .. 5 s */
 #define NODE_LO 4
@@ -85,6 +86,21 @@ int main(int argc, char **argv) {
   printf("motion,nodes %d-%d,largest distance from their t = 0.01 s positions %.4g m\n", NODE_LO,
          NODE_HI, amp);
 
+  /* conditioning of the dense paths at t = 0: LU of the equilibrated A, Cholesky of Π */
+  {
+    const tsg_solver sv[2] = {TSG_SOLVER_LU, TSG_SOLVER_PI};
+    double rc[2] = {NAN, NAN};
+    for (int k = 0; k < 2; k++) {
+      tsgi_dyn *d = NULL;
+      if (tsgi_dyn_create(m, sv[k], &d)) continue;
+      double *ndd = malloc(sizeof(double) * (size_t)m->ncoord);
+      if (ndd && !tsgi_dyn_eval(d, 0.0, m->n0, m->v0, ndd, NULL)) rc[k] = tsgi_dyn_rcond(d);
+      free(ndd);
+      tsgi_dyn_destroy(&d);
+    }
+    printf("rcond,A (equilibrated LU) %.3g,Pi (Cholesky) %.3g,cond A %.3g,cond Pi %.3g\n", rc[0],
+           rc[1], 1.0 / rc[0], 1.0 / rc[1]);
+  }
   for (size_t mi = 0; mi < sizeof methods / sizeof methods[0]; mi++) {
     if (!strstr(which, methods[mi].name)) continue;
     double found = -1, found_err = NAN;

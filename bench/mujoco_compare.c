@@ -203,7 +203,7 @@ static char *make_mjcf(const tsg_model *m, int tree, double h, int water) {
   sbuf eq = {0};
   for (int f = 0; f < m->n_nodes; f++) {
     const double *xyz = m->node_xyz + 3 * f;
-    int first = -1;
+    int first = -1, first_end = 0;
     for (int p = m->fnode_start[f]; p < m->fnode_start[f + 1]; p++) {
       int e = m->fnode_ends[p], bar = e / 2;
       const double *o = end_xyz(m, bar, 0);
@@ -215,9 +215,13 @@ static char *make_mjcf(const tsg_model *m, int tree, double h, int water) {
       if (g.fixed[f]) continue;
       if (first < 0) {
         first = bar;
+        first_end = e % 2;
         continue;
       }
-      if (tree && e % 2 == 0 && g.parent[bar] == first) continue; /* the child's joint */
+      /* a ball joint already joins a child's base to its parent's top end */
+      if (tree &&
+          ((e % 2 == 0 && g.parent[bar] == first) || (first_end == 0 && g.parent[first] == bar)))
+        continue;
       sb_printf(&eq, "<connect body1=\"b%d\" body2=\"b%d\" anchor=\"%.17g %.17g %.17g\"/>\n", bar,
                 first, xyz[0] - o[0], xyz[1] - o[1], xyz[2] - o[2]);
     }
@@ -397,7 +401,8 @@ static void towers(int quick) {
   const int nsz = quick ? 3 : 5;
   printf("Class-2 towers (3 bars a stage, bottom fixed) under gravity 9.81 m/s² in water; "
          "tsgflow dp45 at rtol 1e-6, atol 1e-8; MuJoCo RK4 at h = 1 ms, tree (ball joints) and "
-         "free joints + connect; top node 1 at the end of the simulated time T:\n\n");
+         "free joints + connect (the tree needs one XML level per stage: MuJoCo's parser stops at "
+         "a depth of about 100 stages); top node at the end of the simulated time T:\n\n");
   printf("| bars | T (s) | tsgflow wall (s) | tsgflow steps | tsgflow per step (µs) | MuJoCo tree "
          "wall (s) | per step (µs) | MuJoCo connect wall (s) | per step (µs) | top node "
          "tsgflow − tree (m) | tree − connect (m) |\n");
@@ -448,11 +453,79 @@ static void towers(int quick) {
   printf("\n");
 }
 
+/* The mapping checked where both tools model the same physics: a class-2 tower in vacuum
+ * under gravity, tight settings in both (tsgflow rtol 1e-10, MuJoCo RK4 h = 1e-4 s). */
+static void tower_vacuum_check(int bars, double T) {
+  tsgi_tower_params p = tsgi_default_tower();
+  p.c.gravity = 9.81;
+  p.klass = 2;
+  p.fix_bottom = 1;
+  p.stages = bars / 3;
+  tsg_model *m = NULL;
+  char err[256];
+  if (tsgi_gen_tower(&p, &m, err, sizeof err) || tsg_model_finalize(m)) return;
+  enum { NC = 100 };
+  double t[NC];
+  for (int k = 0; k < NC; k++)
+    t[k] = T * (k + 1) / NC;
+  const int lo = m->n_nodes - 2, hi = m->n_nodes;
+  double *xt = calloc(3 * 3 * NC, sizeof(double)), *xm = calloc(3 * 3 * NC, sizeof(double));
+  tsg_sim_options o;
+  tsg_model_sim_options(m, &o);
+  o.t_end = T;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  o.max_steps = 100000000L;
+  long ts = 0, ms = 0;
+  bench_trajectory(m, &o, t, NC, lo, hi, xt, &ts);
+  /* strings that go slack: there a MuJoCo tendon pushes */
+  int slack = 0;
+  double first_slack = -1;
+  {
+    tsg_sim *sim = NULL;
+    double *ten = malloc(sizeof(double) * (size_t)m->ns);
+    if (!tsg_sim_create(m, &o, &sim, err, sizeof err))
+      for (int k = 0; k < NC && !tsg_sim_advance(sim, t[k]); k++) {
+        tsg_sim_get_tensions(sim, ten);
+        int z = 0;
+        for (int q = 0; q < m->ns; q++)
+          z += ten[q] == 0;
+        if (z && first_slack < 0) first_slack = t[k];
+        if (z > slack) slack = z;
+      }
+    tsg_sim_destroy(&sim);
+    free(ten);
+  }
+  char *xml = make_mjcf(m, 1, 1e-4, 0);
+  mjModel *mm = xml ? load_mjcf(xml) : NULL;
+  free(xml);
+  if (mm) {
+    mj_trajectory(mm, t, NC, lo, hi, xm, &ms);
+    printf("Check of the mapping, in vacuum: a %d-bar class-2 tower under gravity, %g s, tsgflow "
+           "(rtol 1e-10) and MuJoCo tree (RK4, h = 1e-4 s): top nodes differ by up to %.3g m "
+           "(their motion: %.3g m); ",
+           m->nb, T, bench_max_dist(xt, xm, 3L * NC),
+           bench_max_dist(xt + 3 * 3 * (NC - 1), m->node_xyz + 3 * (lo - 1), 1));
+    if (slack)
+      printf("in tsgflow up to %d strings go slack, the first at t = %.2f s, where MuJoCo's "
+             "two-sided tendons push.\n\n",
+             slack, first_slack);
+    else
+      printf("no string goes slack.\n\n");
+    mj_deleteModel(mm);
+  }
+  free(xt);
+  free(xm);
+  tsg_model_destroy(&m);
+}
+
 int main(int argc, char **argv) {
   int quick = argc > 1 && !strcmp(argv[1], "--quick");
   printf("MuJoCo %s; tsgflow %s. One process, one core.\n\n", mj_versionString(), tsg_version());
   ex1(0, quick ? 1 : 5, 1e-6);
   ex1(1, quick ? 1 : 5, 1e-6);
+  tower_vacuum_check(6, 1.0);
+  tower_vacuum_check(30, 1.0);
   towers(quick);
   return 0;
 }

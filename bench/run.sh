@@ -5,8 +5,7 @@
 #   bash bench/run.sh BUILD_DIR
 #
 # Environment: TSG_BENCH_MACHINE names the machine (default: arch-cores-cpu model),
-# TSG_BENCH_QUICK=1 runs the small sizes only (a smoke test, nothing recorded),
-# TSG_BENCH_OMP_BUILD=DIR also times an OpenMP build of the same sources (its bench dir).
+# TSG_BENCH_QUICK=1 runs the small sizes only (a smoke test, nothing recorded).
 # Heavy runs go one at a time: the machine may have only two cores.
 set -euo pipefail
 BUILD=${1:?usage: bench/run.sh BUILD_DIR}
@@ -53,20 +52,7 @@ else T3K=$("$BIN/bench_scale" tower2 3000 --warmup 0 --sim-time 1); fi
 EX1=$OUT/ex1.csv
 "$BIN/bench_ex1" --repeats 7 >"$EX1"
 
-# ---- 4. OpenMP build, if asked -----------------------------------------------------------
-OMP=""
-if [ -n "${TSG_BENCH_OMP_BUILD:-}" ] && [ -x "$TSG_BENCH_OMP_BUILD/bench_scale" ]; then
-  for kind in tower1 tower2; do
-    for b in 3000 30000; do
-      one=$(OMP_NUM_THREADS=1 "$TSG_BENCH_OMP_BUILD/bench_scale" "$kind" "$b" --no-sim --rhs-repeat 0.1 | cut -d, -f8)
-      two=$(OMP_NUM_THREADS=2 "$TSG_BENCH_OMP_BUILD/bench_scale" "$kind" "$b" --no-sim --rhs-repeat 0.1 | cut -d, -f8)
-      ser=$("$BIN/bench_scale" "$kind" "$b" --no-sim --rhs-repeat 0.1 | cut -d, -f8)
-      OMP+="| $kind | $b | $ser | $one | $two | $(awk -v a="$ser" -v b="$two" 'BEGIN{printf "%.2f", a/b}') |"$'\n'
-    done
-  done
-fi
-
-# ---- 5. MuJoCo side by side ------------------------------------------------------------
+# ---- 4. MuJoCo side by side ------------------------------------------------------------
 MJ=""
 if [ -x "$BIN/mujoco_compare" ]; then
   MJ=$("$BIN/mujoco_compare" $([ "$QUICK" = 1 ] && echo --quick) 2>&1) || MJ="mujoco_compare failed: $MJ"
@@ -109,8 +95,9 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
   echo
   echo "## The paper's Ex. 1 in water: 5 s at 1e-6 m on nodes 4–6"
   echo
-  grep '^reference\|^motion' "$EX1" | awk -F, '/^reference/ { printf "Reference: Fehlberg 7(8), rtol 1e-12, atol 1e-14 (%d steps); Dormand-Prince at the same tolerances differs from it by %s m.\n", $6, $5 }
-      /^motion/ { printf "Motion of nodes 4-6: %s.\n", $3 }'
+  grep '^reference\|^motion\|^rcond' "$EX1" | awk -F, '/^reference/ { printf "Reference: Fehlberg 7(8), rtol 1e-12, atol 1e-14 (%d steps); Dormand-Prince at the same tolerances differs from it by %s m.\n", $6, $5 }
+      /^motion/ { printf "Motion of nodes 4-6: %s.\n", $3 }
+      /^rcond/ { printf "Conditioning at t = 0 (tsgi_dyn_rcond, 1-norm estimates): %s, %s, i.e. %s and %s.\n", $2, $3, $4, $5 }'
   echo
   echo "| method | loosest rtol (atol = rtol/100) | max error nodes 4–6 (m) | steps | wall, median of 7 (ms) |"
   echo "|---|---:|---:|---:|---:|"
@@ -121,14 +108,6 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
   echo '```'
   awk -F, '$1 == "scan" { printf "%-10s %-9s %-9s %6d %8.4f\n", $2, $3, $5, $6, $7 }' "$EX1"
   echo '```'
-  if [ -n "$OMP" ]; then
-    echo
-    echo "## OpenMP (median wall time of one rhs, µs: serial build, OpenMP build with 1 and 2 threads)"
-    echo
-    echo "| model | bars | serial | omp 1 thread | omp 2 threads | speed-up |"
-    echo "|---|---:|---:|---:|---:|---:|"
-    printf "%s" "$OMP"
-  fi
   if [ -n "$MJ" ]; then
     echo
     echo "## Side by side with MuJoCo (bench/mujoco_compare.c)"

@@ -32,15 +32,6 @@
 #include "core/vec3.h"
 #include "fluid/fluid.h"
 
-/* OpenMP (option TSG_OPENMP): only loops over bars whose iterations write their own bar's
- * entries are parallel; sums over bars (powers) and scatters into shared entries (S) stay
- * serial, in bar order, so a parallel run is bit for bit the serial one. */
-#ifdef _OPENMP
-#define TSG_PAR_BARS _Pragma("omp parallel for schedule(static) if (nb >= 1024)")
-#else
-#define TSG_PAR_BARS
-#endif
-
 struct tsgi_dyn {
   const tsg_model *m;
   tsg_solver solver;
@@ -58,8 +49,6 @@ struct tsgi_dyn {
   int nnz;
   int *Sp, *Si, *slot_start, *slots;
   signed char *row_loc; /* 2 per (bar, row) entry: local coordinate of plus / minus, or −1 */
-  double *Sv;           /* OpenMP: each bar's contributions to S, scattered serially */
-  double *pw;           /* 2 per bar: power terms, summed serially in bar order */
   double *Sx, *rhs;
   klu_symbolic *sym;
   klu_numeric *num;
@@ -124,8 +113,6 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
   free(d->slot_start);
   free(d->slots);
   free(d->row_loc);
-  free(d->Sv);
-  free(d->pw);
   free(d->Sx);
   free(d->rhs);
   if (d->num) klu_free_numeric(&d->num, &d->common);
@@ -235,10 +222,6 @@ static tsg_status build_sparse(tsgi_dyn *d) {
     }
   }
   d->slot_start[nb] = (int)q;
-#ifdef _OPENMP
-  d->Sv = malloc(sizeof(double) * (size_t)(q + 1));
-  if (!d->Sv) return TSG_ERR_NOMEM;
-#endif
   klu_defaults(&d->common);
   d->sym = klu_analyze(np, d->Sp, d->Si, &d->common);
   if (!d->sym) return TSG_ERR_NOMEM;
@@ -272,10 +255,9 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   d->Fr = malloc(sizeof(double) * n3);
   d->Fb = malloc(sizeof(double) * n3);
   d->tc = calloc((size_t)d->np + 1, sizeof(double));
-  d->pw = malloc(sizeof(double) * 2 * ((size_t)d->nb + 1));
   tsg_status st = TSG_OK;
   if (!d->f || !d->acc || !d->fc || !d->omega || !d->tau || !d->tau_fluid || !d->fR || !d->Fr ||
-      !d->Fb || !d->tc || !d->pw)
+      !d->Fb || !d->tc)
     st = TSG_ERR_NOMEM;
   if (!st && d->np > 0) {
     /* rows touching each bar */
@@ -371,7 +353,6 @@ static void bar_stage(tsgi_dyn *d, double t, const double *n, const double *nd) 
   const int nb = d->nb;
   memset(&d->power, 0, sizeof d->power);
   tsgi_nodal_forces(m, n, nd, d->f, &d->power);
-  TSG_PAR_BARS
   for (int i = 0; i < nb; i++) {
     const double *n1 = n + 6 * i, *n2 = n1 + 3, *v1 = nd + 6 * i, *v2 = v1 + 3;
     double b[3], bd[3];
@@ -383,8 +364,6 @@ static void bar_stage(tsgi_dyn *d, double t, const double *n, const double *nd) 
   }
   memset(d->tau, 0, sizeof(double) * 3 * (size_t)nb);
   if (m->nfric) tsgi_friction_torques(m, d->omega, d->tau, &d->power);
-  double *pw = d->pw;
-  TSG_PAR_BARS
   for (int i = 0; i < nb; i++) {
     const double *n1 = n + 6 * i, *n2 = n1 + 3, *v1 = nd + 6 * i, *v2 = v1 + 3;
     const double *f1 = d->f + 6 * i, *f2 = f1 + 3;
@@ -400,7 +379,7 @@ static void bar_stage(tsgi_dyn *d, double t, const double *n, const double *nd) 
     if (m->fluid.enabled) {
       tsgi_fluid_bar_in in = {b, bd, r, rd, d->omega + 3 * i, inv_l2, m->L[i], m->dia[i], m->mA[i]};
       tsgi_fluid_bar(&m->fluid, m->gravity, t, &in, fR, tf);
-      pw[i] = v3_dot(fR, rd) + v3_dot(tf, d->omega + 3 * i);
+      d->power.fluid += v3_dot(fR, rd) + v3_dot(tf, d->omega + 3 * i);
       v3_add(tau, tf, tau);
     } else {
       fR[0] = fR[1] = fR[2] = 0;
@@ -417,9 +396,6 @@ static void bar_stage(tsgi_dyn *d, double t, const double *n, const double *nd) 
     v3_axpy(-inv_l2, bxt, Fb); /* eq. 37 */
     bar_accel(b, inv_l2, m->mb[i], m->mA[i], Fr, Fb, d->acc + 6 * i);
   }
-  if (m->fluid.enabled)
-    for (int i = 0; i < nb; i++)
-      d->power.fluid += pw[i];
 }
 
 /* Fill the paper's A = [M P⊥, −D Pᵀ] (column-major) and φ = M n̈_free. */
@@ -525,10 +501,9 @@ static tsg_status solve_dense(tsgi_dyn *d, const double *n, double *ndd, double 
 
 static tsg_status solve_sparse(tsgi_dyn *d, const double *n, double *ndd, double *qdd) {
   const tsg_model *m = d->m;
-  const int np = d->np, nb = d->nb;
+  const int np = d->np;
   memset(d->Sx, 0, sizeof(double) * (size_t)d->nnz);
-  TSG_PAR_BARS
-  for (int i = 0; i < nb; i++) {
+  for (int i = 0; i < d->nb; i++) {
     double b[3];
     v3_sub(n + 6 * i + 3, n + 6 * i, b);
     double inv_l2 = 1.0 / v3_dot(b, b), Minv[9], H3[9], G[36];
@@ -552,18 +527,10 @@ static tsg_status solve_sparse(tsgi_dyn *d, const double *n, double *ndd, double
             v += (sa ? -1.0 : 1.0) * (sb ? -1.0 : 1.0) * G[6 * la[sa] + lb[sb]];
           }
         }
-#ifdef _OPENMP
-        d->Sv[k] = v;
-#else
         d->Sx[d->slots[k]] += v;
-#endif
       }
     }
   }
-#ifdef _OPENMP
-  for (int k = 0; k < d->slot_start[nb]; k++)
-    d->Sx[d->slots[k]] += d->Sv[k];
-#endif
   for (int a = 0; a < np; a++) {
     const tsg_prow *r = &m->prow[a];
     d->rhs[a] = -(d->acc[r->plus] - (r->minus >= 0 ? d->acc[r->minus] : 0.0));
@@ -585,8 +552,7 @@ static tsg_status solve_sparse(tsgi_dyn *d, const double *n, double *ndd, double
     d->fc[m->prow[a].plus] += d->tc[a];
     if (m->prow[a].minus >= 0) d->fc[m->prow[a].minus] -= d->tc[a];
   }
-  TSG_PAR_BARS
-  for (int i = 0; i < nb; i++) {
+  for (int i = 0; i < d->nb; i++) {
     double b[3], add[6];
     v3_sub(n + 6 * i + 3, n + 6 * i, b);
     double inv_l2 = 1.0 / v3_dot(b, b);
@@ -602,10 +568,8 @@ static tsg_status solve_sparse(tsgi_dyn *d, const double *n, double *ndd, double
 /* Power of the added-mass forces, known once the accelerations are. */
 static void added_mass_power(tsgi_dyn *d, const double *n, const double *nd, const double *acc) {
   const tsg_model *m = d->m;
-  const int nb = d->nb;
-  double *pw = d->pw;
-  TSG_PAR_BARS
-  for (int i = 0; i < nb; i++) {
+  double p = 0;
+  for (int i = 0; i < d->nb; i++) {
     if (m->mA[i] == 0) continue;
     double b[3], bd[3], bdd[3], rd[3], rdd[3], hr[3];
     v3_sub(n + 6 * i + 3, n + 6 * i, b);
@@ -617,18 +581,12 @@ static void added_mass_power(tsgi_dyn *d, const double *n, const double *nd, con
     }
     double inv_l2 = 1.0 / v3_dot(b, b);
     v3_perp(b, inv_l2, rdd, hr);
-    pw[2 * i] = m->mA[i] * v3_dot(hr, rd); /* −mA an · ṙ */
+    p -= m->mA[i] * v3_dot(hr, rd); /* −mA an · ṙ */
     /* torque −(mA/12) l² θ̈ with θ̈ = b × b̈/l², power against ω = b × ḃ/l² */
     double t1[3], t2[3];
     v3_cross(b, bdd, t1);
     v3_cross(b, bd, t2);
-    pw[2 * i + 1] = (m->mA[i] / 12.0) * inv_l2 * v3_dot(t1, t2);
-  }
-  double p = 0;
-  for (int i = 0; i < nb; i++) {
-    if (m->mA[i] == 0) continue;
-    p -= pw[2 * i];
-    p -= pw[2 * i + 1];
+    p -= (m->mA[i] / 12.0) * inv_l2 * v3_dot(t1, t2);
   }
   d->power.fluid += p;
 }
