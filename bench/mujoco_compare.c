@@ -405,8 +405,8 @@ static void towers(int quick) {
          "a depth of about 100 stages); top node at the end of the simulated time T:\n\n");
   printf("| bars | T (s) | tsgflow wall (s) | tsgflow steps | tsgflow per step (µs) | MuJoCo tree "
          "wall (s) | per step (µs) | MuJoCo connect wall (s) | per step (µs) | top node "
-         "tsgflow − tree (m) | tree − connect (m) |\n");
-  printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+         "tsgflow − tree (m) | tree − connect (m) | tsgflow − connect (m) |\n");
+  printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int k = 0; k < nsz; k++) {
     int bars = sizes[k];
     tsgi_tower_params p = tsgi_default_tower();
@@ -434,6 +434,7 @@ static void towers(int quick) {
     double tw = bench_trajectory(m, &o, t, 1, top, top, xt, &ts);
     double mw = NAN, cw = NAN;
     for (int tree = 1; tree >= 0; tree--) {
+      if (tree && p.stages > 90) continue; /* past the XML parser's nesting limit */
       char *xml = make_mjcf(m, tree, 1e-3, 1);
       mjModel *mm = xml ? load_mjcf(xml) : NULL;
       free(xml);
@@ -444,9 +445,16 @@ static void towers(int quick) {
         cw = mj_trajectory(mm, t, 1, top, top, xc, &cs);
       mj_deleteModel(mm);
     }
-    printf("| %d | %g | %.4f | %ld | %.1f | %.4f | %.1f | %.4f | %.1f | %.3g | %.3g |\n", m->nb, T,
-           tw, ts, 1e6 * tw / (double)ts, mw, 1e6 * mw / (double)ms, cw, 1e6 * cw / (double)cs,
-           bench_max_dist(xt, xm, 1), bench_max_dist(xm, xc, 1));
+    char tree_w[32] = "—", tree_s[32] = "—", dtree[32] = "—", dtc[32] = "—";
+    if (isfinite(mw)) {
+      snprintf(tree_w, sizeof tree_w, "%.4f", mw);
+      snprintf(tree_s, sizeof tree_s, "%.1f", 1e6 * mw / (double)ms);
+      snprintf(dtree, sizeof dtree, "%.3g", bench_max_dist(xt, xm, 1));
+      snprintf(dtc, sizeof dtc, "%.3g", bench_max_dist(xm, xc, 1));
+    }
+    printf("| %d | %g | %.4f | %ld | %.1f | %s | %s | %.4f | %.1f | %s | %s | %.3g |\n", m->nb, T,
+           tw, ts, 1e6 * tw / (double)ts, tree_w, tree_s, cw, 1e6 * cw / (double)cs, dtree, dtc,
+           bench_max_dist(xt, xc, 1));
     fflush(stdout);
     tsg_model_destroy(&m);
   }
