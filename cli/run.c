@@ -202,11 +202,11 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     return EXIT_USAGE;
   }
   snprintf(csvpath, sizeof csvpath, "%s/trajectory.csv", a->outdir);
-  FILE *csv = a->resume ? truncate_rows(csvpath, rr.row + 1) : fopen(csvpath, "w");
+  /* when resuming, the rows after the checkpoint are cut once its time is known */
+  FILE *csv = fopen(csvpath, a->resume ? "r+" : "w");
   if (!csv) {
-    fprintf(stderr, "%s: error: cannot %s: %s\n", csvpath,
-            a->resume ? "find the rows up to the checkpoint in" : "write",
-            errno ? strerror(errno) : "too few rows");
+    fprintf(stderr, "%s: error: cannot %s: %s\n", csvpath, a->resume ? "reopen" : "write",
+            strerror(errno));
     free(ever);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
@@ -240,6 +240,20 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     tsg_sim_destroy(&sim);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
+  }
+  if (a->resume) {
+    /* the row of the saved state, from its time: the options file may be one behind */
+    rr.row = lround(tsg_sim_time(sim) / o.output_dt);
+    fclose(csv);
+    csv = truncate_rows(csvpath, rr.row + 1);
+    if (!csv) {
+      fprintf(stderr, "%s: error: too few rows to resume at t = %g s\n", csvpath,
+              tsg_sim_time(sim));
+      free(ever);
+      tsg_sim_destroy(&sim);
+      tsg_model_destroy(&m);
+      return EXIT_USAGE;
+    }
   }
   if (!a->quiet)
     printf("tsgflow run: %s: %d bars, %d strings, %d nodes, %d constraint rows, %d dof; "
@@ -289,7 +303,9 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     if (rr.every > 0 && t >= next_ckpt - 1e-9 * o.output_dt && k < K + extra) {
       rr.o = o;
       rr.row = k;
-      if (write_resume(a->outdir, &rr, ever, info.strings) || tsg_sim_save(sim, ckpt)) {
+      /* the state first, then the options: a kill between the two leaves options that
+         --resume corrects from the state's own time */
+      if (tsg_sim_save(sim, ckpt) || write_resume(a->outdir, &rr, ever, info.strings)) {
         fprintf(stderr, "%s: error: cannot write the checkpoint\n", a->outdir);
         run_st = TSG_ERR_IO;
         break;
@@ -313,7 +329,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     /* stop cleanly: a checkpoint at the last row written */
     rr.o = o;
     rr.row = rows - 1;
-    if (!write_resume(a->outdir, &rr, ever, info.strings) && !tsg_sim_save(sim, ckpt))
+    if (!tsg_sim_save(sim, ckpt) && !write_resume(a->outdir, &rr, ever, info.strings))
       fprintf(stderr, "%s: checkpoint written at t = %g s; continue with tsgflow run --resume %s\n",
               a->model, t_done, a->outdir);
   }

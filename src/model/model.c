@@ -325,18 +325,16 @@ static tsg_status check_node_ref(tsg_model *m, tsg_item_kind kind, int idx, cons
   return TSG_OK;
 }
 
-/* qsort has no context argument in C11: the model being validated. */
-static const tsg_model *sort_ctx;
+/* A bar's node pair in order, for finding duplicates by sorting. */
+typedef struct {
+  int lo, hi, bar;
+} bar_pair;
 
 static int cmp_bar_pair(const void *pa, const void *pb) {
-  const tsg_bar_def *x = &sort_ctx->bars[*(const int *)pa], *y = &sort_ctx->bars[*(const int *)pb];
-  int x0 = x->nodes[0] < x->nodes[1] ? x->nodes[0] : x->nodes[1];
-  int x1 = x->nodes[0] ^ x->nodes[1] ^ x0;
-  int y0 = y->nodes[0] < y->nodes[1] ? y->nodes[0] : y->nodes[1];
-  int y1 = y->nodes[0] ^ y->nodes[1] ^ y0;
-  if (x0 != y0) return x0 < y0 ? -1 : 1;
-  if (x1 != y1) return x1 < y1 ? -1 : 1;
-  return 0;
+  const bar_pair *x = pa, *y = pb;
+  if (x->lo != y->lo) return x->lo < y->lo ? -1 : 1;
+  if (x->hi != y->hi) return x->hi < y->hi ? -1 : 1;
+  return x->bar < y->bar ? -1 : x->bar > y->bar;
 }
 
 static tsg_status validate_items(tsg_model *m) {
@@ -375,22 +373,22 @@ static tsg_status validate_items(tsg_model *m) {
   }
   /* duplicated bars: sort the bars by their (smaller, larger) node pair */
   {
-    int *ord = malloc(sizeof(int) * ((size_t)m->n_bars + 1));
+    bar_pair *ord = malloc(sizeof(bar_pair) * ((size_t)m->n_bars + 1));
     if (!ord) return TSG_ERR_NOMEM;
-    for (int i = 0; i < m->n_bars; i++) ord[i] = i;
-    sort_ctx = m;
-    qsort(ord, (size_t)m->n_bars, sizeof(int), cmp_bar_pair);
+    for (int i = 0; i < m->n_bars; i++) {
+      int a = m->bars[i].nodes[0], b = m->bars[i].nodes[1];
+      ord[i] = (bar_pair){a < b ? a : b, a < b ? b : a, i};
+    }
+    qsort(ord, (size_t)m->n_bars, sizeof *ord, cmp_bar_pair);
     st = TSG_OK;
-    for (int p = 1; p < m->n_bars; p++) {
-      int a = ord[p - 1], b = ord[p];
-      if (!cmp_bar_pair(&a, &b)) {
-        int i = a > b ? a : b, j = a < b ? a : b;
+    for (int p = 1; p < m->n_bars; p++)
+      if (ord[p].lo == ord[p - 1].lo && ord[p].hi == ord[p - 1].hi) {
+        int i = ord[p].bar, j = ord[p - 1].bar; /* j < i: sorted by index within a pair */
         st = tsgi_model_fail(m, TSG_ITEM_BAR, i, "nodes",
                              "bar %d duplicates bar %d (both join nodes %d and %d)", i + 1,
                              j + 1, m->bars[i].nodes[0], m->bars[i].nodes[1]);
         break;
       }
-    }
     free(ord);
     if (st) return st;
   }
@@ -550,6 +548,21 @@ static tsg_status validate_items(tsg_model *m) {
     if (!(isfinite(o->atol) && o->atol > 0))
       return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "atol",
                              "simulation: atol must be > 0, got %g", o->atol);
+    if (o->max_steps <= 0)
+      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "max_steps",
+                             "simulation: max_steps must be > 0, got %ld", o->max_steps);
+    if (!(isfinite(o->min_step) && o->min_step >= 0))
+      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "min_step",
+                             "simulation: min_step must be >= 0 s, got %g", o->min_step);
+    if (!(isfinite(o->max_drift) && o->max_drift > 0))
+      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "max_drift",
+                             "simulation: max_drift must be > 0 m, got %g", o->max_drift);
+    if ((int)o->method < TSG_METHOD_DP45 || (int)o->method > TSG_METHOD_BDF)
+      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "method",
+                             "simulation: unknown method %d", (int)o->method);
+    if ((int)o->solver < TSG_SOLVER_AUTO || (int)o->solver > TSG_SOLVER_SPARSE)
+      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "solver",
+                             "simulation: unknown solver %d", (int)o->solver);
   }
   return TSG_OK;
 }
