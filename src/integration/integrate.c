@@ -368,7 +368,18 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   s->nd = malloc(sizeof(double) * nc);
   s->ndd = malloc(sizeof(double) * nc);
   tsg_status st = (s->n && s->nd && s->ndd) ? TSG_OK : TSG_ERR_NOMEM;
-  if (!st) st = tsgi_dyn_create(m, s->o.solver, &s->dyn);
+  if (!st) {
+    st = tsgi_dyn_create(m, s->o.solver, &s->dyn);
+    if (st == TSG_ERR_TOO_LARGE) {
+      double nc2 = (double)m->ncoord * (double)m->ncoord;
+      snprintf(s->err, sizeof s->err,
+               "the model is too large for the dense %s solver: its %d x %d matrices "
+               "would need %.3g GB, more than the 4 GB the dense solvers allow; use "
+               "solver: sparse or auto",
+               s->o.solver == TSG_SOLVER_PI ? "pi" : "lu", m->ncoord, m->ncoord,
+               nc2 * 8.0 * 3 / 1e9); /* as tsgi_dyn_create counts: A, its LU, Π */
+    }
+  }
   if (!st && SUNContext_Create(NULL, &s->ctx)) st = TSG_ERR_NOMEM;
   const int ny = 2 * m->nr + NAUDIT;
   if (!st) {
