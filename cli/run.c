@@ -294,7 +294,11 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     if (run_st) break;
     tsg_sim_get_state(sim, xyz, vel);
     tsgi_csv_row(csv, t, N, xyz, vel);
-    fflush(csv);
+    if (fflush(csv) || ferror(csv)) {
+      fprintf(stderr, "%s: error: cannot write: %s\n", csvpath, strerror(errno));
+      run_st = TSG_ERR_IO;
+      break;
+    }
     rows++;
     t_done = t;
     tsg_sim_get_tensions(sim, ten);
