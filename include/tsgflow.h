@@ -160,7 +160,8 @@ typedef enum {
 
 /// Linear solvers for the constrained equations of motion (eq. 61).
 typedef enum {
-  TSG_SOLVER_AUTO = 0,  ///< closed form without constraints; dense LU for small, sparse else
+  TSG_SOLVER_AUTO = 0,  ///< closed form without constraints, the sparse Schur solve with
+                        ///< them (the fastest at every size, docs/numerics.md)
   TSG_SOLVER_LU = 1,    ///< A x = φ by an equilibrated, pivoted dense LU (LAPACK dgesvx)
   TSG_SOLVER_PI = 2,    ///< the paper's Π = A Aᵀ (eq. 62-63), Cholesky
   TSG_SOLVER_SPARSE = 3 ///< Schur complement P G Pᵀ with KLU (symbolic analysis once)

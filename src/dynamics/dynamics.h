@@ -10,7 +10,7 @@
 typedef struct tsgi_dyn tsgi_dyn;
 
 /// Workspace for one model; @p solver TSG_SOLVER_AUTO picks the closed form without
-/// constraints, dense LU up to 64 bars, sparse beyond. Sized once: no allocation later.
+/// constraints and the sparse Schur solve with them. Sized once: no allocation later.
 tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out);
 void tsgi_dyn_destroy(tsgi_dyn **d);
 
