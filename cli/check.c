@@ -87,7 +87,7 @@ int cmd_check(int argc, char **argv) {
   double tmin = INFINITY, tmax = 0;
   int nslack = 0;
   for (int s = 0; s < m->ns; s++) {
-    double t = tsgi_string_tension(m, s, m->n0, zero);
+    double t = tsgi_string_tension(m, NULL, s, m->n0, zero);
     if (t == 0) nslack++;
     tmin = fmin(tmin, t);
     tmax = fmax(tmax, t);

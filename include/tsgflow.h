@@ -362,6 +362,22 @@ TSG_API tsg_status tsg_sim_restore(tsg_sim *sim, const char *path);
 /// Constraint forces tc (N) of the current state, one per row of P (eq. 42, 61);
 /// @p n receives the number of rows (tc may be NULL to ask for it).
 TSG_API tsg_status tsg_sim_get_constraint_forces(tsg_sim *sim, double *tc, int *n);
+/// A controller of actuated strings: writes the strings' rest lengths (m, one per
+/// string, prefilled with the current ones) from time @p t (s) and the state of the
+/// model's nodes (@p xyz in m, @p vel in m/s, 3 × nodes each). It is called at every
+/// right-hand-side evaluation, so it must be a smooth function of its arguments. Return 0
+/// for ok, > 0 for a recoverable failure (bdf retries with a smaller step; the explicit
+/// methods cannot and stop), < 0 to stop the run (tsg_sim_advance() then returns
+/// TSG_ERR_SOLVER and tsg_sim_error() says so).
+typedef int (*tsg_controller_fn)(double t, const double *xyz, const double *vel,
+                                 double *rest_lengths, void *user);
+/// Install (or, with NULL, remove) a controller; @p user is passed through.
+TSG_API tsg_status tsg_sim_set_controller(tsg_sim *sim, tsg_controller_fn fn, void *user);
+/// Set the strings' rest lengths (m, > 0, one per string) from the current time on: a
+/// step change (the integrator restarts). Not saved in checkpoints.
+TSG_API tsg_status tsg_sim_set_rest_lengths(tsg_sim *sim, const double *rest_lengths);
+/// The strings' rest lengths in force (m): those set last, or the model's.
+TSG_API tsg_status tsg_sim_get_rest_lengths(const tsg_sim *sim, double *rest_lengths);
 /// Request the simulation to stop at its next step (safe from a signal handler): the
 /// current or next tsg_sim_advance() returns TSG_ERR_INTERRUPTED with a consistent state.
 TSG_API void tsg_sim_interrupt(tsg_sim *sim);

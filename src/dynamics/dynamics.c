@@ -34,6 +34,7 @@
 
 struct tsgi_dyn {
   const tsg_model *m;
+  const double *l0; /* string rest lengths (the model's, or an actuated copy) */
   tsg_solver solver;
   int nb, nc, nr, np;
   double *f, *omega, *tau, *tau_fluid, *fR, *Fr, *Fb, *acc, *fc;
@@ -235,6 +236,7 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   tsgi_dyn *d = calloc(1, sizeof *d);
   if (!d) return TSG_ERR_NOMEM;
   d->m = m;
+  d->l0 = m->s_l0;
   d->nb = m->nb;
   d->nc = m->ncoord;
   d->nr = m->nr;
@@ -352,7 +354,7 @@ static void bar_stage(tsgi_dyn *d, double t, const double *n, const double *nd) 
   const tsg_model *m = d->m;
   const int nb = d->nb;
   memset(&d->power, 0, sizeof d->power);
-  tsgi_nodal_forces(m, n, nd, d->f, &d->power);
+  tsgi_nodal_forces(m, d->l0, n, nd, d->f, &d->power);
   for (int i = 0; i < nb; i++) {
     const double *n1 = n + 6 * i, *n2 = n1 + 3, *v1 = nd + 6 * i, *v2 = v1 + 3;
     double b[3], bd[3];
@@ -607,3 +609,5 @@ tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *n
   if (!st && d->m->fluid.enabled) added_mass_power(d, n, nd, d->acc);
   return st;
 }
+
+void tsgi_dyn_set_rest_lengths(tsgi_dyn *d, const double *l0) { d->l0 = l0 ? l0 : d->m->s_l0; }

@@ -24,6 +24,9 @@ tsg_solver tsgi_dyn_solver(const tsgi_dyn *d);
 tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *nd,
                          double *ndd, double *qdd);
 
+/// Use @p l0 (ns rest lengths, owned by the caller; NULL: the model's) from now on.
+void tsgi_dyn_set_rest_lengths(tsgi_dyn *d, const double *l0);
+
 /// Constraint forces tc (np) and powers of the last evaluation.
 const double *tsgi_dyn_tc(const tsgi_dyn *d);
 tsgi_power tsgi_dyn_power(const tsgi_dyn *d);

@@ -7,23 +7,26 @@
 #include "core/vec3.h"
 
 /* Force density of a taut string, γ = k (1 − l0/l) (eq. 44), 0 when slack. */
-static double string_gamma(const tsg_model *m, int s, double l) {
-  return l > m->s_l0[s] ? m->s_k[s] * (1.0 - m->s_l0[s] / l) : 0.0;
+static double string_gamma(const tsg_model *m, const double *l0, int s, double l) {
+  return l > l0[s] ? m->s_k[s] * (1.0 - l0[s] / l) : 0.0;
 }
 
-double tsgi_string_tension(const tsg_model *m, int s, const double *n, const double *nd) {
+double tsgi_string_tension(const tsg_model *m, const double *l0, int s, const double *n,
+                           const double *nd) {
+  if (!l0) l0 = m->s_l0;
   int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
   double sv[3], sd[3];
   v3_sub(n + 3 * b, n + 3 * a, sv);
   v3_sub(nd + 3 * b, nd + 3 * a, sd);
   double l = v3_norm(sv);
-  if (!(l > m->s_l0[s])) return 0.0;
-  double t = string_gamma(m, s, l) * l + m->s_mu[s] * v3_dot(sd, sv) / l; /* eq. 46-48 */
+  if (!(l > l0[s])) return 0.0;
+  double t = string_gamma(m, l0, s, l) * l + m->s_mu[s] * v3_dot(sd, sv) / l; /* eq. 46-48 */
   return t > 0 ? t : 0.0;
 }
 
-void tsgi_nodal_forces(const tsg_model *m, const double *n, const double *nd, double *f,
-                       tsgi_power *pw) {
+void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n,
+                       const double *nd, double *f, tsgi_power *pw) {
+  if (!l0) l0 = m->s_l0;
   memcpy(f, m->w, sizeof(double) * (size_t)m->ncoord);
   double p_damp = 0, p_ground = 0;
   for (int s = 0; s < m->ns; s++) {
@@ -31,9 +34,9 @@ void tsgi_nodal_forces(const tsg_model *m, const double *n, const double *nd, do
     double sv[3], sd[3];
     v3_sub(n + 3 * b, n + 3 * a, sv);
     double l2 = v3_dot(sv, sv), l = sqrt(l2);
-    if (!(l > m->s_l0[s])) continue; /* slack: no force, no damping */
+    if (!(l > l0[s])) continue; /* slack: no force, no damping */
     v3_sub(nd + 3 * b, nd + 3 * a, sd);
-    double g = string_gamma(m, s, l);
+    double g = string_gamma(m, l0, s, l);
     double zeta = m->s_mu[s] * v3_dot(sd, sv) / l2; /* eq. 46-48 */
     /* force on b: −(γ + ζ) s, on a the opposite (eq. 45) */
     v3_axpy(-(g + zeta), sv, f + 3 * b);
@@ -77,14 +80,15 @@ void tsgi_friction_torques(const tsg_model *m, const double *omega, double *tau,
   if (pw) pw->friction += p;
 }
 
-void tsgi_potential_energy(const tsg_model *m, const double *n, double *strings,
+void tsgi_potential_energy(const tsg_model *m, const double *l0, const double *n,
+                           double *strings,
                            double *gravity, double *ground, double *loads) {
   double es = 0, eg = 0, egr = 0, el = 0;
   for (int s = 0; s < m->ns; s++) {
     int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
     double sv[3];
     v3_sub(n + 3 * b, n + 3 * a, sv);
-    double l = v3_norm(sv), ext = l - m->s_l0[s];
+    double l = v3_norm(sv), ext = l - (l0 ? l0[s] : m->s_l0[s]);
     if (ext > 0) es += 0.5 * m->s_k[s] * ext * ext;
   }
   for (int i = 0; i < m->nb; i++) {

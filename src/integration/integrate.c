@@ -47,6 +47,27 @@ static void err_handler(int code, const char *module, const char *function, char
   snprintf(s->solver_msg, sizeof s->solver_msg, "%s (%s, %s)", msg, function, module);
 }
 
+static void to_file_nodes(const tsg_model *m, const double *full, double *out);
+
+/* Actuated strings: rest lengths from the user's controller at (t, s->n, s->nd). */
+static int run_controller(tsg_sim *s, double t) {
+  const tsg_model *m = s->m;
+  to_file_nodes(m, s->n, s->fxyz);
+  to_file_nodes(m, s->nd, s->fvel);
+  memcpy(s->l0_ctrl, s->l0, sizeof(double) * (size_t)m->ns);
+  int rc = s->ctrl(t, s->fxyz, s->fvel, s->l0_ctrl, s->ctrl_user);
+  if (rc) {
+    s->ctrl_status = rc;
+    return rc > 0 ? 1 : -1;
+  }
+  for (int k = 0; k < m->ns; k++)
+    if (!(isfinite(s->l0_ctrl[k]) && s->l0_ctrl[k] > 0)) {
+      s->ctrl_status = -(k + 1000000);
+      return -1;
+    }
+  return 0;
+}
+
 /* ydot = f(t, y) for the reduced state. */
 static int rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
   tsg_sim *s = data;
@@ -65,6 +86,10 @@ static int rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
   tsgi_expand(m, y, s->n, 0);
   tsgi_expand(m, y + nr, s->nd, 1);
   memcpy(yd, y + nr, sizeof(double) * (size_t)nr);
+  if (s->ctrl) {
+    int rc = run_controller(s, t);
+    if (rc) return rc;
+  }
   tsg_status st = tsgi_dyn_eval(s->dyn, t, s->n, s->nd, NULL, yd + nr);
   s->rhs_evals++;
   if (st) {
@@ -316,7 +341,7 @@ static tsg_status check_step(tsg_sim *s, double t) {
     if (!(m->s_strain_limit[k] > 0)) continue;
     double sv[3];
     v3_sub(s->n + 3 * m->s_node[2 * k + 1], s->n + 3 * m->s_node[2 * k], sv);
-    double strain = (v3_norm(sv) - m->s_l0[k]) / m->s_l0[k];
+    double strain = (v3_norm(sv) - s->l0[k]) / s->l0[k];
     if (strain > m->s_strain_limit[k]) {
       sim_fail(s, "at t = %.9g s: string %d (nodes %d-%d) is stretched to strain %.4g, past "
                   "its limit %.4g",
@@ -343,6 +368,10 @@ void tsg_sim_destroy(tsg_sim **ps) {
   free(s->n);
   free(s->nd);
   free(s->ndd);
+  free(s->l0);
+  free(s->l0_ctrl);
+  free(s->fxyz);
+  free(s->fvel);
   free(s);
   *ps = NULL;
 }
@@ -367,9 +396,17 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   s->n = malloc(sizeof(double) * nc);
   s->nd = malloc(sizeof(double) * nc);
   s->ndd = malloc(sizeof(double) * nc);
-  tsg_status st = (s->n && s->nd && s->ndd) ? TSG_OK : TSG_ERR_NOMEM;
+  s->l0 = malloc(sizeof(double) * ((size_t)m->ns + 1));
+  s->l0_ctrl = malloc(sizeof(double) * ((size_t)m->ns + 1));
+  s->fxyz = malloc(sizeof(double) * 3 * ((size_t)m->n_nodes + 1));
+  s->fvel = malloc(sizeof(double) * 3 * ((size_t)m->n_nodes + 1));
+  tsg_status st = (s->n && s->nd && s->ndd && s->l0 && s->l0_ctrl && s->fxyz && s->fvel)
+                      ? TSG_OK
+                      : TSG_ERR_NOMEM;
+  if (!st) memcpy(s->l0, m->s_l0, sizeof(double) * (size_t)m->ns);
   if (!st) {
     st = tsgi_dyn_create(m, s->o.solver, &s->dyn);
+    if (!st) tsgi_dyn_set_rest_lengths(s->dyn, s->l0);
     if (st == TSG_ERR_TOO_LARGE) {
       double nc2 = (double)m->ncoord * (double)m->ncoord;
       snprintf(s->err, sizeof s->err,
@@ -438,7 +475,14 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
     int flag = integrator_step(s, &tret);
     if (flag < 0) {
       integrator_counts(s);
-      if (s->rhs_status == TSG_ERR_SINGULAR)
+      if (s->ctrl_status <= -1000000)
+        sim_fail(s, "at t = %.9g s: the controller gave string %d a rest length that is not "
+                    "a positive number",
+                 s->tn, -s->ctrl_status - 1000000 + 1);
+      else if (s->ctrl_status < 0)
+        sim_fail(s, "at t = %.9g s: the controller stopped the run (it returned %d)", s->tn,
+                 s->ctrl_status);
+      else if (s->rhs_status == TSG_ERR_SINGULAR)
         sim_fail(s, "at t = %.9g s: the constrained system became singular", tret);
       else if (s->rhs_status == TSG_ERR_DIVERGED)
         sim_fail(s, "at t = %.9g s: the state or acceleration of node %d became non-finite "
@@ -512,6 +556,13 @@ void tsg_sim_interrupt(tsg_sim *s) {
   if (s) s->interrupt = 1;
 }
 
+/* Rest lengths at the output state: the controller's (evaluated there) or those set. */
+static const double *active_l0(tsg_sim *s) {
+  if (!s->ctrl) return s->l0;
+  if (run_controller(s, s->t)) return s->l0;
+  return s->l0_ctrl;
+}
+
 /* Full coordinates and velocities of the output state into s->n, s->nd. */
 static void output_full(tsg_sim *s) {
   const double *y = N_VGetArrayPointer(s->yout);
@@ -548,7 +599,7 @@ tsg_status tsg_sim_get_accelerations(tsg_sim *s, double *acc) {
 tsg_status tsg_sim_get_tensions(tsg_sim *s, double *tension) {
   if (!s || !tension) return TSG_ERR_ARG;
   output_full(s);
-  for (int k = 0; k < s->m->ns; k++) tension[k] = tsgi_string_tension(s->m, k, s->n, s->nd);
+  for (int k = 0; k < s->m->ns; k++) tension[k] = tsgi_string_tension(s->m, active_l0(s), k, s->n, s->nd);
   return TSG_OK;
 }
 
@@ -566,7 +617,7 @@ tsg_status tsg_sim_get_energy(tsg_sim *s, tsg_energy *e) {
   }
   memset(e, 0, sizeof *e);
   e->kinetic = ke;
-  tsgi_potential_energy(m, s->n, &e->strings, &e->gravity, &e->ground, &e->loads);
+  tsgi_potential_energy(m, active_l0(s), s->n, &e->strings, &e->gravity, &e->ground, &e->loads);
   e->total = e->kinetic + e->strings + e->gravity + e->ground + e->loads;
   const double *y = N_VGetArrayPointer(s->yout) + 2 * m->nr;
   e->work_damping = y[0];
@@ -728,4 +779,33 @@ tsg_status tsg_sim_restore(tsg_sim *s, const char *path) {
   s->steps_base = c1; /* the fresh integrator counts from zero */
   s->failed_base = c3;
   return rs;
+}
+
+tsg_status tsg_sim_set_controller(tsg_sim *s, tsg_controller_fn fn, void *user) {
+  if (!s) return TSG_ERR_ARG;
+  s->ctrl = fn;
+  s->ctrl_user = user;
+  s->ctrl_status = 0;
+  tsgi_dyn_set_rest_lengths(s->dyn, fn ? s->l0_ctrl : s->l0);
+  return TSG_OK;
+}
+
+tsg_status tsg_sim_set_rest_lengths(tsg_sim *s, const double *l0) {
+  if (!s || !l0) return TSG_ERR_ARG;
+  for (int k = 0; k < s->m->ns; k++)
+    if (!(isfinite(l0[k]) && l0[k] > 0)) {
+      sim_fail(s, "tsg_sim_set_rest_lengths: string %d: rest length must be > 0 m", k + 1);
+      return TSG_ERR_ARG;
+    }
+  memcpy(s->l0, l0, sizeof(double) * (size_t)s->m->ns);
+  /* a step change: restart from the current output state */
+  N_VScale(1.0, s->yout, s->y);
+  s->tn = s->t;
+  return integrator_restart(s, s->t);
+}
+
+tsg_status tsg_sim_get_rest_lengths(const tsg_sim *s, double *l0) {
+  if (!s || !l0) return TSG_ERR_ARG;
+  memcpy(l0, s->l0, sizeof(double) * (size_t)s->m->ns);
+  return TSG_OK;
 }

@@ -329,7 +329,7 @@ static void compare(const char *name, tsg_model *m, int nstates, double amp, dou
     /* scale: max |n̈|; in a state of equilibrium (n̈ = 0 up to round-off, max |n̈| below
        1e-9 (largest nodal force)/(lightest bar)) that force scale instead, so as not to
        divide round-off by round-off */
-    tsgi_nodal_forces(m, n, nd, a_o, NULL);
+    tsgi_nodal_forces(m, NULL, n, nd, a_o, NULL);
     double mmin = INFINITY;
     for (int i = 0; i < m->nb; i++)
       mmin = fmin(mmin, m->mb[i]);
