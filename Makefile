@@ -38,8 +38,20 @@ bench: deps
 	@cmake --build build-bench -j $(JOBS)
 	@bash bench/run.sh build-bench
 
+# The quick C tests (ctest label "quick", tests/CMakeLists.txt) under valgrind memcheck:
+# any error or definite/indirect leak fails the test (--error-exitcode); on failure the
+# valgrind logs that report something are printed.
+MEMCHECK_OPTS = --leak-check=full --errors-for-leak-kinds=definite,indirect \
+  --show-leak-kinds=definite,indirect --error-exitcode=1 --num-callers=40 --track-origins=yes
 memcheck: build
-	@cd $(BUILD) && ctest -L quick -T memcheck --output-on-failure || (cat Testing/Temporary/MemoryChecker.*.log | head -50; exit 1)
+	@cd $(BUILD) && rm -f Testing/Temporary/MemoryChecker.*.log && \
+	  OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 ctest -L quick -T memcheck -j $(JOBS) \
+	  --overwrite MemoryCheckCommand=$$(command -v valgrind) \
+	  --overwrite "MemoryCheckCommandOptions=$(MEMCHECK_OPTS)" --output-on-failure || { \
+	  for f in Testing/Temporary/MemoryChecker.*.log; do \
+	    grep -Eq 'ERROR SUMMARY: [1-9]|definitely lost: [1-9]|indirectly lost: [1-9]' $$f && \
+	      { echo "==== $$f"; head -80 $$f; }; \
+	  done; exit 1; }
 
 # libFuzzer targets for the model loader and the builder API, FUZZ_SECONDS each.
 FUZZ_SECONDS ?= 60

@@ -60,8 +60,8 @@ int cmd_check(int argc, char **argv) {
   printf("  strings      %d\n", info.strings);
   printf("  constraints  %d given, %d rows of P (%d from shared nodes)\n", info.constraints,
          info.constraint_rows, 3 * shared);
-  printf("  dof          %d (5 per bar minus constraint rows); %d reduced coordinates\n",
-         info.dof, info.coordinates);
+  printf("  dof          %d (5 per bar minus constraint rows); %d reduced coordinates\n", info.dof,
+         info.coordinates);
   printf("  fluid        %s\n", m->fluid.enabled ? "on" : "none (vacuum)");
   if (m->fluid.enabled)
     printf("               density %g kg/m^3, viscosity %g Pa*s, velocity [%g, %g, %g] m/s\n",
@@ -95,12 +95,12 @@ int cmd_check(int argc, char **argv) {
       printf("  string %-5d nodes %d-%d  tension %.6g N  rest length %.6g m\n", s + 1,
              m->strings[s].nodes[0], m->strings[s].nodes[1], t, m->s_l0[s]);
   }
-  if (m->ns)
-    printf("  tensions     %.6g .. %.6g N, %d slack\n", tmin, tmax, nslack);
+  if (m->ns) printf("  tensions     %.6g .. %.6g N, %d slack\n", tmin, tmax, nslack);
   st = tsgi_dyn_eval(d, 0.0, m->n0, zero, acc, NULL);
   if (st) {
-    fprintf(stderr, "%s: error: the constrained equations of motion are singular: the "
-                    "constraints are redundant with the bar lengths\n",
+    fprintf(stderr,
+            "%s: error: the constrained equations of motion are singular: the "
+            "constraints are redundant with the bar lengths\n",
             path);
     code = EXIT_USAGE;
   } else {

@@ -5,8 +5,8 @@
 #include "tsgflow.h"
 
 typedef struct {
-  const char *model;  /* model file */
-  const char *outdir; /* output directory */
+  const char *model;                   /* model file */
+  const char *outdir;                  /* output directory */
   double t_end, rtol, atol, output_dt; /* NAN: the model's own */
   int method, solver, project;         /* < 0: the model's own */
   int quiet, no_progress;

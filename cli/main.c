@@ -7,23 +7,22 @@
 #include "tsgflow.h"
 
 static void usage(FILE *f) {
-  fprintf(f,
-          "usage: tsgflow COMMAND [ARGS]\n"
-          "\n"
-          "Nonlinear dynamics of tensegrity structures in fluids (SI units).\n"
-          "\n"
-          "commands:\n"
-          "  check MODEL                 validate a model and print its sizes, tensions and\n"
-          "                              the static equilibrium residual of its initial state\n"
-          "  run MODEL [-o DIR] [...]    simulate; writes DIR/trajectory.csv, DIR/summary.json\n"
-          "  generate KIND [...]         write a model file (prism, tower, icosahedron, ...)\n"
-          "  paper [-o DIR]              run the paper's numerical study with figures\n"
-          "  plot DIR                    draw the figures of a run\n"
-          "\n"
-          "  tsgflow COMMAND --help      options of a command\n"
-          "  tsgflow --version           version\n"
-          "\n"
-          "exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 simulation failed\n");
+  fprintf(f, "usage: tsgflow COMMAND [ARGS]\n"
+             "\n"
+             "Nonlinear dynamics of tensegrity structures in fluids (SI units).\n"
+             "\n"
+             "commands:\n"
+             "  check MODEL                 validate a model and print its sizes, tensions and\n"
+             "                              the static equilibrium residual of its initial state\n"
+             "  run MODEL [-o DIR] [...]    simulate; writes DIR/trajectory.csv, DIR/summary.json\n"
+             "  generate KIND [...]         write a model file (prism, tower, icosahedron, ...)\n"
+             "  paper [-o DIR]              run the paper's numerical study with figures\n"
+             "  plot DIR                    draw the figures of a run\n"
+             "\n"
+             "  tsgflow COMMAND --help      options of a command\n"
+             "  tsgflow --version           version\n"
+             "\n"
+             "exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 simulation failed\n");
 }
 
 int cli_exit_for(int status) {
@@ -62,8 +61,11 @@ int main(int argc, char **argv) {
   static const struct {
     const char *name;
     int (*fn)(int, char **);
-  } cmds[] = {{"check", cmd_check},   {"run", cmd_run},     {"generate", cmd_generate},
-              {"paper", cmd_paper},   {"plot", cmd_plot}};
+  } cmds[] = {{"check", cmd_check},
+              {"run", cmd_run},
+              {"generate", cmd_generate},
+              {"paper", cmd_paper},
+              {"plot", cmd_plot}};
   for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
     if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
   fprintf(stderr, "tsgflow: unknown command '%s' (try tsgflow --help)\n", cmd);

@@ -26,9 +26,9 @@ typedef struct {
   const char *title; /* what it is */
   int example;       /* 1, 2, 3 */
   int water;
-  double flow;    /* m/s along x */
-  int landing;    /* Ex. 3 */
-  int partner;    /* index of the run it is compared with (-1: none) */
+  double flow;       /* m/s along x */
+  int landing;       /* Ex. 3 */
+  int partner;       /* index of the run it is compared with (-1: none) */
   const char *label; /* short name in figure titles and legends */
 } paper_case;
 
@@ -37,8 +37,7 @@ static const paper_case cases[] = {
     {"ex1_free_water", "Ex. 1 free oscillation in still water", 1, 1, 0.0, 0, 0, "Ex. 1 water"},
     {"ex2_water_still", "Ex. 2 water at rest", 2, 1, 0.0, 0, -1, "Ex. 2 still water"},
     {"ex2_water_3ms", "Ex. 2 water at 3 m/s along x", 2, 1, 3.0, 0, 2, "Ex. 2 3 m/s"},
-    {"ex3_landing_vacuum", "Ex. 3 landing from 1 m, no fluid", 3, 0, 0.0, 1, -1,
-     "Ex. 3 no fluid"},
+    {"ex3_landing_vacuum", "Ex. 3 landing from 1 m, no fluid", 3, 0, 0.0, 1, -1, "Ex. 3 no fluid"},
     {"ex3_landing_water", "Ex. 3 landing from 1 m in water", 3, 1, 0.0, 1, 4, "Ex. 3 water"},
 };
 #define NCASES (int)(sizeof cases / sizeof cases[0])
@@ -75,17 +74,17 @@ static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, s
 /* ---- measurements from a trajectory ------------------------------------------------ */
 
 typedef struct {
-  double period;       /* s, dominant period of the top nodes (NAN if none) */
-  double amp0;         /* m, largest deviation from the final position */
-  double amp_first;    /* m, peak-to-peak of the signal in the first second */
-  double amp_last;     /* m, peak-to-peak in the last second */
-  double decay_1pct;   /* s, time after which the deviation stays below 1 % (NAN: never) */
-  double drift_x;      /* m, mean x of nodes 4-6 at the end minus at the start */
-  double rebound;      /* m, highest the lowest node gets after the first contact */
-  double settled_top;  /* m, mean z of nodes 4-6 at the end */
-  double settled_low;  /* m, lowest node z at the end */
-  double max_bar_err;  /* m, from the trajectory */
-  int ever_slack[16];  /* strings slack at some output time */
+  double period;      /* s, dominant period of the top nodes (NAN if none) */
+  double amp0;        /* m, largest deviation from the final position */
+  double amp_first;   /* m, peak-to-peak of the signal in the first second */
+  double amp_last;    /* m, peak-to-peak in the last second */
+  double decay_1pct;  /* s, time after which the deviation stays below 1 % (NAN: never) */
+  double drift_x;     /* m, mean x of nodes 4-6 at the end minus at the start */
+  double rebound;     /* m, highest the lowest node gets after the first contact */
+  double settled_top; /* m, mean z of nodes 4-6 at the end */
+  double settled_low; /* m, lowest node z at the end */
+  double max_bar_err; /* m, from the trajectory */
+  int ever_slack[16]; /* strings slack at some output time */
   int n_ever_slack;
   int slack_end[16];
   int n_slack_end;
@@ -106,7 +105,8 @@ static void pick_signal(const tsgi_trajectory *tr, double *s, const char **name)
     }
     if (hi - lo > best) best = hi - lo, bi = j;
   }
-  for (int k = 0; k < tr->n_rows; k++) s[k] = tsgi_trajectory_pos(tr, k, 4 + bi / 3)[bi % 3];
+  for (int k = 0; k < tr->n_rows; k++)
+    s[k] = tsgi_trajectory_pos(tr, k, 4 + bi / 3)[bi % 3];
   *name = names[bi];
 }
 
@@ -123,7 +123,8 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
   pick_signal(tr, s, &out->signal);
   /* period: up-crossings of the mean of the second half (the motion's centre) */
   double mean = 0;
-  for (int k = K / 2; k < K; k++) mean += s[k];
+  for (int k = K / 2; k < K; k++)
+    mean += s[k];
   mean /= (double)(K - K / 2);
   double tfirst = NAN, tlast = NAN;
   int ncross = 0;
@@ -137,7 +138,8 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
   out->period = ncross >= 3 ? (tlast - tfirst) / (ncross - 1) : NAN;
   /* decay: deviation from the final value */
   double fin = s[K - 1], a0 = 0;
-  for (int k = 0; k < K; k++) a0 = fmax(a0, fabs(s[k] - fin));
+  for (int k = 0; k < K; k++)
+    a0 = fmax(a0, fabs(s[k] - fin));
   out->amp0 = a0;
   double lo1 = INFINITY, hi1 = -INFINITY, lo2 = INFINITY, hi2 = -INFINITY;
   double tend = tr->t[K - 1];
@@ -150,7 +152,8 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
   out->decay_1pct = NAN;
   for (int k = K - 1; k >= 0; k--)
     if (fabs(s[k] - fin) > 0.01 * a0) {
-      out->decay_1pct = k < K - 1 - K / 10 ? tr->t[k + 1] : NAN; /* must settle well before the end */
+      out->decay_1pct =
+          k < K - 1 - K / 10 ? tr->t[k + 1] : NAN; /* must settle well before the end */
       break;
     }
   double x0 = 0, x1 = 0, ztop = 0;
@@ -162,7 +165,8 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
   out->drift_x = x1 - x0;
   out->settled_top = ztop;
   double low_end = INFINITY;
-  for (int i = 1; i <= tr->n_nodes; i++) low_end = fmin(low_end, tsgi_trajectory_pos(tr, K - 1, i)[2]);
+  for (int i = 1; i <= tr->n_nodes; i++)
+    low_end = fmin(low_end, tsgi_trajectory_pos(tr, K - 1, i)[2]);
   out->settled_low = low_end;
   out->rebound = NAN;
   if (contact >= 0) {
@@ -173,7 +177,8 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
     for (int k = 0; k < K; k++) {
       if (tr->t[k] <= contact + 0.05) continue;
       double low = INFINITY;
-      for (int i = 1; i <= tr->n_nodes; i++) low = fmin(low, tsgi_trajectory_pos(tr, k, i)[2]);
+      for (int i = 1; i <= tr->n_nodes; i++)
+        low = fmin(low, tsgi_trajectory_pos(tr, k, i)[2]);
       if (low > 0) left = 1;
       if (left) best = fmax(best, low);
     }
@@ -304,15 +309,19 @@ static void check(checks *c, int ok, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
-  if (ok) c->passed++;
-  else c->failed++;
+  if (ok)
+    c->passed++;
+  else
+    c->failed++;
   fprintf(c->log, "- %s %s\n", ok ? "**pass**" : "**FAIL**", buf);
   fprintf(stderr, "%s %s\n", ok ? "ok  " : "FAIL", buf);
 }
 
 static void fmt_num(char *buf, size_t n, double v, const char *unit) {
-  if (isnan(v)) snprintf(buf, n, "—");
-  else snprintf(buf, n, "%.4g %s", v, unit);
+  if (isnan(v))
+    snprintf(buf, n, "—");
+  else
+    snprintf(buf, n, "%.4g %s", v, unit);
 }
 
 static void fmt_list(char *buf, size_t n, const int *v, int k) {
@@ -445,12 +454,13 @@ int cmd_paper(int argc, char **argv) {
       checks ck = {0, 0, f};
       char b1[64], b2[64], b3[64], b4[128];
       fprintf(f, "# The paper's numerical study, as tsgflow computes it\n\n");
-      fprintf(f, "Chen, Chen, Majji & Skelton, *Tensegrity system dynamics in fluids*, §6. "
-                 "The 3-bar prism of MODEL.md §5: radius 0.25 m, height 0.5 m, twist 150° "
-                 "(bar length %.4f m), bars 0.5 kg of diameter 0.04 m, strings k = 2000 N/m, "
-                 "µ = 0.1 N·s/m, water ρ = 1000 kg/m³, µ = 1.0e-3 Pa·s, ct = cp = ca = 1; "
-                 "dp45 (ode45's pair), rtol %g, atol %g, output every %g s. "
-                 "Whole study: %.2f s wall on this machine.\n\n",
+      fprintf(f,
+              "Chen, Chen, Majji & Skelton, *Tensegrity system dynamics in fluids*, §6. "
+              "The 3-bar prism of MODEL.md §5: radius 0.25 m, height 0.5 m, twist 150° "
+              "(bar length %.4f m), bars 0.5 kg of diameter 0.04 m, strings k = 2000 N/m, "
+              "µ = 0.1 N·s/m, water ρ = 1000 kg/m³, µ = 1.0e-3 Pa·s, ct = cp = ca = 1; "
+              "dp45 (ode45's pair), rtol %g, atol %g, output every %g s. "
+              "Whole study: %.2f s wall on this machine.\n\n",
               models[0]->L[0], models[0]->sim.rtol, models[0]->sim.atol,
               isnan(output_dt) ? models[0]->sim.output_dt : output_dt, wall_total);
       fprintf(f, "Every figure lives beside its run: `coordinates.png`, `velocities.png` (nodes "
@@ -474,31 +484,35 @@ int cmd_paper(int argc, char **argv) {
       fprintf(f, "| quantity | no fluid | in water | paper |\n|---|---|---|---|\n");
       fmt_num(b1, sizeof b1, v->period, "s");
       fmt_num(b2, sizeof b2, w->period, "s");
-      fprintf(f, "| dominant period (%s, %s) | %s | %s | not stated |\n", v->signal, w->signal,
-              b1, b2);
-      fprintf(f, "| amplitude (largest deviation from the final position) | %.3g mm | %.3g mm | "
-                 "not stated |\n",
+      fprintf(f, "| dominant period (%s, %s) | %s | %s | not stated |\n", v->signal, w->signal, b1,
+              b2);
+      fprintf(f,
+              "| amplitude (largest deviation from the final position) | %.3g mm | %.3g mm | "
+              "not stated |\n",
               1e3 * v->amp0, 1e3 * w->amp0);
-      fprintf(f, "| peak-to-peak in the first second → in the last second | %.3g → %.3g mm "
-                 "(%.0f %% left) | %.3g → %.3g mm (%.0f %% left) | |\n",
+      fprintf(f,
+              "| peak-to-peak in the first second → in the last second | %.3g → %.3g mm "
+              "(%.0f %% left) | %.3g → %.3g mm (%.0f %% left) | |\n",
               1e3 * v->amp_first, 1e3 * v->amp_last, 100 * v->amp_last / v->amp_first,
               1e3 * w->amp_first, 1e3 * w->amp_last, 100 * w->amp_last / w->amp_first);
       fmt_num(b1, sizeof b1, v->decay_1pct, "s");
       fmt_num(b2, sizeof b2, w->decay_1pct, "s");
-      fprintf(f, "| decay to 1 %% of the initial amplitude | %s | %s | \"quickly damped\" in "
-                 "water |\n",
+      fprintf(f,
+              "| decay to 1 %% of the initial amplitude | %s | %s | \"quickly damped\" in "
+              "water |\n",
               isnan(v->decay_1pct) ? "not within 5 s" : b1,
               isnan(w->decay_1pct) ? "not within 5 s" : b2);
       fprintf(f, "| max bar-length error | %.2e m | %.2e m | Fig. 3 |\n",
               res[0].stats.max_bar_length_error, res[1].stats.max_bar_length_error);
       fprintf(f, "| max fixed-node error | %.2e m | %.2e m | Fig. 4 |\n\n",
               res[0].stats.max_constraint_error, res[1].stats.max_constraint_error);
-      fprintf(f, "The fixed-node error is exactly zero: fixed coordinates are not integrated "
-                 "at all but restored from P†d (eq. 59), so the paper's Fig. 4 round-off "
-                 "(about 1e-15 m) does not arise. The bar-length error grows with the "
-                 "integration error (dp45 at rtol %g, the paper's Fig. 3 plots the same "
-                 "quantity); `--project` removes it "
-                 "(tests/integration/test_projection.c).\n\n",
+      fprintf(f,
+              "The fixed-node error is exactly zero: fixed coordinates are not integrated "
+              "at all but restored from P†d (eq. 59), so the paper's Fig. 4 round-off "
+              "(about 1e-15 m) does not arise. The bar-length error grows with the "
+              "integration error (dp45 at rtol %g, the paper's Fig. 3 plots the same "
+              "quantity); `--project` removes it "
+              "(tests/integration/test_projection.c).\n\n",
               models[0]->sim.rtol);
       double ratio = w->period / v->period;
       double pred = NAN, fv = NAN, fw = NAN;
@@ -512,9 +526,10 @@ int cmd_paper(int argc, char **argv) {
         fw = md.f_wat[mode];
         pred = fv / fw;
       }
-      fprintf(f, "Period ratio water/vacuum: measured **%.4f**. Linearisation about the "
-                 "equilibrium (found by dynamic relaxation, %.3g mm from the initial "
-                 "geometry; modes from the Jacobian of the reduced equations):\n\n",
+      fprintf(f,
+              "Period ratio water/vacuum: measured **%.4f**. Linearisation about the "
+              "equilibrium (found by dynamic relaxation, %.3g mm from the initial "
+              "geometry; modes from the Jacobian of the reduced equations):\n\n",
               ratio, 1e3 * md.eq_shift);
       if (md.ok) {
         fprintf(f, "| mode | f no fluid (Hz) | ζ no fluid | f water (Hz) | ζ water | ratio |\n"
@@ -523,28 +538,31 @@ int cmd_paper(int argc, char **argv) {
           fprintf(f, "| %d%s | %.4f | %.2e | %.4f | %.2e | %.4f |\n", k + 1,
                   k == mode ? " (dominant)" : "", md.f_vac[k], md.z_vac[k], md.f_wat[k],
                   md.z_wat[k], md.f_vac[k] / md.f_wat[k]);
-        fprintf(f, "\nThe dominant measured motion is mode %d: predicted ratio **%.4f**, "
-                   "measured %.4f (%.2f %% apart). Water lengthens the period only through the "
-                   "added mass; at rest the quadratic drag has no linear part.\n\n",
+        fprintf(f,
+                "\nThe dominant measured motion is mode %d: predicted ratio **%.4f**, "
+                "measured %.4f (%.2f %% apart). Water lengthens the period only through the "
+                "added mass; at rest the quadratic drag has no linear part.\n\n",
                 mode + 1, pred, ratio, 100 * fabs(ratio - pred) / pred);
       }
       double mb = models[1]->mb[0], mA = models[1]->mA[0];
-      fprintf(f, "With nodes 1–3 fixed every bar turns about its fixed end, so all its "
-                 "velocity is normal to it and the added mass scales the whole mass matrix: "
-                 "every mode's period grows by √((mb + mA)/mb) = √((%.3g + %.4g)/%.3g) = "
-                 "%.4f, which is what both the modes and the measurement show.\n\n",
+      fprintf(f,
+              "With nodes 1–3 fixed every bar turns about its fixed end, so all its "
+              "velocity is normal to it and the added mass scales the whole mass matrix: "
+              "every mode's period grows by √((mb + mA)/mb) = √((%.3g + %.4g)/%.3g) = "
+              "%.4f, which is what both the modes and the measurement show.\n\n",
               mb, mA, mb, sqrt((mb + mA) / mb));
-      fprintf(f, "The paper shows a free periodic oscillation without fluid and a fast decay "
-                 "in water. With its stated parameters the motion is sub-millimetre (%.3g mm) "
-                 "and slow (peak node speeds of a few cm/s), where the quadratic pressure "
-                 "drag ∝ ‖vn‖² is tiny; the damping of both runs comes mostly from the string "
-                 "dampers (µ = 0.1 N·s/m). In water the same dampers act on a heavier, slower "
-                 "structure, so the damping ratio falls (ζ of the dominant mode %.2e → %.2e) "
-                 "and the water run keeps more of its motion after 5 s (%.0f %% against "
-                 "%.0f %%): the model does not reproduce the paper's \"quickly damped to its "
-                 "equilibrium\" with these parameters, and tsgflow reports what the model "
-                 "gives rather than tuning it. A larger motion (e.g. a stronger initial "
-                 "imbalance) makes the quadratic drag dominate.\n\n",
+      fprintf(f,
+              "The paper shows a free periodic oscillation without fluid and a fast decay "
+              "in water. With its stated parameters the motion is sub-millimetre (%.3g mm) "
+              "and slow (peak node speeds of a few cm/s), where the quadratic pressure "
+              "drag ∝ ‖vn‖² is tiny; the damping of both runs comes mostly from the string "
+              "dampers (µ = 0.1 N·s/m). In water the same dampers act on a heavier, slower "
+              "structure, so the damping ratio falls (ζ of the dominant mode %.2e → %.2e) "
+              "and the water run keeps more of its motion after 5 s (%.0f %% against "
+              "%.0f %%): the model does not reproduce the paper's \"quickly damped to its "
+              "equilibrium\" with these parameters, and tsgflow reports what the model "
+              "gives rather than tuning it. A larger motion (e.g. a stronger initial "
+              "imbalance) makes the quadratic drag dominate.\n\n",
               1e3 * v->amp0, mode >= 0 ? md.z_vac[mode] : NAN, mode >= 0 ? md.z_wat[mode] : NAN,
               100 * w->amp_last / w->amp_first, 100 * v->amp_last / v->amp_first);
       /* ---- Ex. 2 ---- */
@@ -555,8 +573,9 @@ int cmd_paper(int argc, char **argv) {
       fmt_list(sle, sizeof sle, s3->slack_end, s3->n_slack_end);
       fprintf(f, "## Example 2: water at rest and at 3 m/s along x\n\n");
       fprintf(f, "| quantity | water at rest | 3 m/s along x | paper |\n|---|---|---|---|\n");
-      fprintf(f, "| x-drift of nodes 4–6 at 5 s | %.4g mm | %.4g mm | \"moves towards the "
-                 "x-direction\" |\n",
+      fprintf(f,
+              "| x-drift of nodes 4–6 at 5 s | %.4g mm | %.4g mm | \"moves towards the "
+              "x-direction\" |\n",
               1e3 * s0->drift_x, 1e3 * s3->drift_x);
       fmt_num(b1, sizeof b1, s0->decay_1pct, "s");
       fmt_num(b2, sizeof b2, s3->decay_1pct, "s");
@@ -565,11 +584,12 @@ int cmd_paper(int argc, char **argv) {
               isnan(s3->decay_1pct) ? "not within 5 s" : b2);
       fprintf(f, "| strings slack at some time | %s | %s | not stated |\n", sl0, sl3);
       fprintf(f, "| strings slack at 5 s | — | %s | |\n\n", sle);
-      fprintf(f, "Strings are numbered as in the model file: 1–3 bottom triangle, 4–6 top "
-                 "triangle, 7–9 vertical. The 3 m/s current pushes the bars downstream "
-                 "(drag ½ρcp d l ‖vn‖² ≈ %.0f N on a bar broadside), the top shifts along +x "
-                 "until the strings balance the drag, and strings on the upstream side "
-                 "unload.\n\n",
+      fprintf(f,
+              "Strings are numbered as in the model file: 1–3 bottom triangle, 4–6 top "
+              "triangle, 7–9 vertical. The 3 m/s current pushes the bars downstream "
+              "(drag ½ρcp d l ‖vn‖² ≈ %.0f N on a bar broadside), the top shifts along +x "
+              "until the strings balance the drag, and strings on the upstream side "
+              "unload.\n\n",
               0.5 * 1000 * 0.04 * models[0]->L[0] * 9.0);
       /* ---- Ex. 3 ---- */
       const measures *lv = &meas[4], *lw = &meas[5];
@@ -581,22 +601,23 @@ int cmd_paper(int argc, char **argv) {
       fprintf(f, "| first ground contact | %s | %s | about 0.52 s / 0.84 s |\n", b1, b2);
       fmt_num(b1, sizeof b1, lv->rebound, "m");
       fmt_num(b2, sizeof b2, lw->rebound, "m");
-      fprintf(f, "| peak rebound of the lowest node | %s | %s | \"big bouncing\" / damped |\n",
-              b1, b2);
+      fprintf(f, "| peak rebound of the lowest node | %s | %s | \"big bouncing\" / damped |\n", b1,
+              b2);
       fprintf(f, "| settled height, mean z of nodes 4–6 at 5 s | %.4g m | %.4g m | |\n",
               lv->settled_top, lw->settled_top);
       fprintf(f, "| lowest node at 5 s | %.4g m | %.4g m | |\n\n", lv->settled_low,
               lw->settled_low);
       double tff = sqrt(2.0 / 9.81);
-      fprintf(f, "Free fall from 1 m takes √(2·1/9.81) = %.4f s. The prism starts in "
-                 "self-equilibrium and gravity acts uniformly on it, so without fluid it falls "
-                 "rigidly and its bottom nodes touch at %.4f s (%.2g ms from free fall). The "
-                 "paper's 0.52 s cannot come from a 1 m drop under 9.81 m/s² in vacuum; it "
-                 "would need a drop of %.2f m. In water the drag, the Taylor friction and the "
-                 "added mass (mA = ρπ(d/2)²l = %.3f kg per bar against mb = 0.5 kg) slow the "
-                 "fall: contact at %.4f s against the paper's 0.84 s. The paper's model, and "
-                 "this run, have no buoyancy: each bar displaces %.3f L, i.e. %.3f kg of "
-                 "water, so real bars of 0.5 kg would %s.\n\n",
+      fprintf(f,
+              "Free fall from 1 m takes √(2·1/9.81) = %.4f s. The prism starts in "
+              "self-equilibrium and gravity acts uniformly on it, so without fluid it falls "
+              "rigidly and its bottom nodes touch at %.4f s (%.2g ms from free fall). The "
+              "paper's 0.52 s cannot come from a 1 m drop under 9.81 m/s² in vacuum; it "
+              "would need a drop of %.2f m. In water the drag, the Taylor friction and the "
+              "added mass (mA = ρπ(d/2)²l = %.3f kg per bar against mb = 0.5 kg) slow the "
+              "fall: contact at %.4f s against the paper's 0.84 s. The paper's model, and "
+              "this run, have no buoyancy: each bar displaces %.3f L, i.e. %.3f kg of "
+              "water, so real bars of 0.5 kg would %s.\n\n",
               tff, cv, 1e3 * fabs(cv - tff), 0.5 * 9.81 * 0.52 * 0.52, models[5]->mA[0], cw,
               1e3 * TSG_PI * 0.02 * 0.02 * models[5]->L[0],
               1000 * TSG_PI * 0.02 * 0.02 * models[5]->L[0],
@@ -607,13 +628,13 @@ int cmd_paper(int argc, char **argv) {
             "Ex. 3 without fluid touches the ground at the free-fall time: %.5f s vs %.5f s "
             "(within 1 ms)",
             cv, tff);
-      check(&ck, cw > cv + 1e-3, "Ex. 3 in water touches later than without: %.4f s > %.4f s",
-            cw, cv);
+      check(&ck, cw > cv + 1e-3, "Ex. 3 in water touches later than without: %.4f s > %.4f s", cw,
+            cv);
       check(&ck, !isnan(ratio) && ratio > 1.0,
             "Ex. 1 period is longer in water than without fluid: ratio %.4f > 1", ratio);
       check(&ck, !isnan(pred) && fabs(ratio - pred) < 0.02 * pred,
-            "Ex. 1 measured period ratio %.4f matches the linearisation's %.4f within 2 %%",
-            ratio, pred);
+            "Ex. 1 measured period ratio %.4f matches the linearisation's %.4f within 2 %%", ratio,
+            pred);
       check(&ck, s3->drift_x > 0 && s3->drift_x > 10 * fabs(s0->drift_x),
             "Ex. 2 at 3 m/s the top nodes drift along +x: %.4g mm (still water: %.3g mm)",
             1e3 * s3->drift_x, 1e3 * s0->drift_x);

@@ -65,7 +65,8 @@ static void progress(double t, double t_end, double wall, int done) {
   if (fill > width) fill = width;
   double eta = t > 0 ? wall * (t_end - t) / t : 0;
   fprintf(stderr, "\r[");
-  for (int i = 0; i < width; i++) fputc(i < fill ? '#' : '.', stderr);
+  for (int i = 0; i < width; i++)
+    fputc(i < fill ? '#' : '.', stderr);
   fprintf(stderr, "] %3.0f%%  t = %.3f / %.3f s  wall %.1f s  eta %.1f s ", 100.0 * t / t_end, t,
           t_end, wall, eta);
   if (done) fputc('\n', stderr);
@@ -95,11 +96,13 @@ static int write_resume(const char *dir, const run_resume *r, const char *ever, 
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!f) return -1;
-  fprintf(f, "t_end %a\noutput_dt %a\nrtol %a\natol %a\nmethod %d\nsolver %d\nproject %d\n"
-             "max_steps %ld\nmin_step %a\nmax_drift %a\nevery %a\nrow %ld\never",
+  fprintf(f,
+          "t_end %a\noutput_dt %a\nrtol %a\natol %a\nmethod %d\nsolver %d\nproject %d\n"
+          "max_steps %ld\nmin_step %a\nmax_drift %a\nevery %a\nrow %ld\never",
           r->o.t_end, r->o.output_dt, r->o.rtol, r->o.atol, (int)r->o.method, (int)r->o.solver,
           r->o.project, r->o.max_steps, r->o.min_step, r->o.max_drift, r->every, r->row);
-  for (int k = 0; k < ns; k++) fprintf(f, " %d", ever[k]);
+  for (int k = 0; k < ns; k++)
+    fprintf(f, " %d", ever[k]);
   fputc('\n', f);
   int bad = ferror(f) != 0;
   bad |= fflush(f) != 0;
@@ -115,11 +118,11 @@ static int read_resume(const char *dir, run_resume *r, char *ever, int ns) {
   FILE *f = fopen(path, "r");
   if (!f) return -1;
   int method = 0, solver = 0, ok;
-  ok = fscanf(f, " t_end %la output_dt %la rtol %la atol %la method %d solver %d project %d "
-                 "max_steps %ld min_step %la max_drift %la every %la row %ld ever",
-              &r->o.t_end, &r->o.output_dt, &r->o.rtol, &r->o.atol, &method, &solver,
-              &r->o.project, &r->o.max_steps, &r->o.min_step, &r->o.max_drift, &r->every,
-              &r->row) == 12;
+  ok = fscanf(f,
+              " t_end %la output_dt %la rtol %la atol %la method %d solver %d project %d "
+              "max_steps %ld min_step %la max_drift %la every %la row %ld ever",
+              &r->o.t_end, &r->o.output_dt, &r->o.rtol, &r->o.atol, &method, &solver, &r->o.project,
+              &r->o.max_steps, &r->o.min_step, &r->o.max_drift, &r->every, &r->row) == 12;
   for (int k = 0; k < ns && ok; k++) {
     int v = 0;
     ok = fscanf(f, "%d", &v) == 1;
@@ -195,8 +198,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   /* outputs must be writable before the run starts */
   char path[4096], csvpath[4096];
   if (cli_mkdir_p(a->outdir)) {
-    fprintf(stderr, "%s: error: cannot create output directory: %s\n", a->outdir,
-            strerror(errno));
+    fprintf(stderr, "%s: error: cannot create output directory: %s\n", a->outdir, strerror(errno));
     free(ever);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
@@ -378,12 +380,13 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
            sum.stats.max_bar_length_error, sum.stats.max_constraint_error);
     if (sum.stats.first_ground_contact >= 0)
       printf("first ground contact at t = %.6f s\n", sum.stats.first_ground_contact);
-    double works = sum.e1.work_damping + sum.e1.work_fluid + sum.e1.work_ground +
-                   sum.e1.work_friction;
+    double works =
+        sum.e1.work_damping + sum.e1.work_fluid + sum.e1.work_ground + sum.e1.work_friction;
     printf("energy: initial %.6g J, final %.6g J, dissipated by dampers %.3g J, fluid %.3g J, "
            "ground %.3g J, friction %.3g J (balance error %.2g J)\n",
            sum.e0.total, sum.e1.total, 0.0 - sum.e1.work_damping, 0.0 - sum.e1.work_fluid,
-           0.0 - sum.e1.work_ground, 0.0 - sum.e1.work_friction, sum.e1.total - sum.e0.total - works);
+           0.0 - sum.e1.work_ground, 0.0 - sum.e1.work_friction,
+           sum.e1.total - sum.e0.total - works);
     printf("wrote %s (%d rows) and %s/summary.json\n", csvpath, rows, a->outdir);
   }
   if (!wrote) {

@@ -33,18 +33,18 @@ extern "C" {
 #define TSG_VERSION_STRING "0.1.0"
 
 /// The one status table. X(name, value, message).
-#define TSG_STATUS_LIST(X)                                                             \
-  X(TSG_OK, 0, "ok")                                                                   \
-  X(TSG_ERR_ARG, 1, "invalid argument")                                                \
-  X(TSG_ERR_INPUT, 2, "invalid model")                                                 \
-  X(TSG_ERR_NOMEM, 3, "out of memory")                                                 \
-  X(TSG_ERR_IO, 4, "input/output error")                                               \
-  X(TSG_ERR_STATE, 5, "call not allowed in this state")                                \
-  X(TSG_ERR_SINGULAR, 6, "singular constraint system")                                 \
-  X(TSG_ERR_SOLVER, 7, "integrator failure")                                           \
-  X(TSG_ERR_DIVERGED, 8, "simulation diverged")                                        \
-  X(TSG_ERR_INTERRUPTED, 9, "interrupted")                                             \
-  X(TSG_ERR_TOO_LARGE, 10, "model too large")                                          \
+#define TSG_STATUS_LIST(X)                                                                         \
+  X(TSG_OK, 0, "ok")                                                                               \
+  X(TSG_ERR_ARG, 1, "invalid argument")                                                            \
+  X(TSG_ERR_INPUT, 2, "invalid model")                                                             \
+  X(TSG_ERR_NOMEM, 3, "out of memory")                                                             \
+  X(TSG_ERR_IO, 4, "input/output error")                                                           \
+  X(TSG_ERR_STATE, 5, "call not allowed in this state")                                            \
+  X(TSG_ERR_SINGULAR, 6, "singular constraint system")                                             \
+  X(TSG_ERR_SOLVER, 7, "integrator failure")                                                       \
+  X(TSG_ERR_DIVERGED, 8, "simulation diverged")                                                    \
+  X(TSG_ERR_INTERRUPTED, 9, "interrupted")                                                         \
+  X(TSG_ERR_TOO_LARGE, 10, "model too large")                                                      \
   X(TSG_ERR_INTERNAL, 11, "internal error")
 
 /// Status returned by every call.
@@ -152,10 +152,10 @@ typedef struct {
 
 /// Integration methods.
 typedef enum {
-  TSG_METHOD_DP45 = 0,     ///< Dormand-Prince 5(4), explicit (ARKODE), the paper's ode45
-  TSG_METHOD_VERNER65 = 1, ///< Verner 6(5), explicit (ARKODE)
+  TSG_METHOD_DP45 = 0,       ///< Dormand-Prince 5(4), explicit (ARKODE), the paper's ode45
+  TSG_METHOD_VERNER65 = 1,   ///< Verner 6(5), explicit (ARKODE)
   TSG_METHOD_FEHLBERG78 = 2, ///< Fehlberg 7(8), explicit (ARKODE)
-  TSG_METHOD_BDF = 3       ///< variable-order BDF (CVODE), for stiff models
+  TSG_METHOD_BDF = 3         ///< variable-order BDF (CVODE), for stiff models
 } tsg_method;
 
 /// Linear solvers for the constrained equations of motion (eq. 61).
@@ -170,16 +170,16 @@ typedef enum {
 /// Simulation options: filled by tsg_default_sim_options(), overridden by a model file's
 /// `simulation:` block (tsg_model_sim_options()) and by the caller.
 typedef struct {
-  double t_end;          ///< s, > 0 (default 5)
-  double output_dt;      ///< s, > 0 (default 0.01)
-  tsg_method method;     ///< default dp45
-  double rtol;           ///< relative tolerance (default 1e-8)
-  double atol;           ///< absolute tolerance (default 1e-10)
-  tsg_solver solver;     ///< default auto
-  int project;           ///< nonzero: project onto bar lengths after each step
-  long max_steps;        ///< per call of tsg_sim_advance (default 10^7)
-  double min_step;       ///< s, a step below this fails the run (default 1e-14)
-  double max_drift;      ///< m, a bar-length/constraint drift above this fails (default 1e-3)
+  double t_end;      ///< s, > 0 (default 5)
+  double output_dt;  ///< s, > 0 (default 0.01)
+  tsg_method method; ///< default dp45
+  double rtol;       ///< relative tolerance (default 1e-8)
+  double atol;       ///< absolute tolerance (default 1e-10)
+  tsg_solver solver; ///< default auto
+  int project;       ///< nonzero: project onto bar lengths after each step
+  long max_steps;    ///< per call of tsg_sim_advance (default 10^7)
+  double min_step;   ///< s, a step below this fails the run (default 1e-14)
+  double max_drift;  ///< m, a bar-length/constraint drift above this fails (default 1e-3)
 } tsg_sim_options;
 
 /// Default simulation options.
@@ -211,8 +211,7 @@ TSG_API tsg_status tsg_model_add_constraint(tsg_model *model, const tsg_constrai
 /// Add a constant external force @p force (N) at 1-based @p node.
 TSG_API tsg_status tsg_model_add_load(tsg_model *model, int node, const double force[3]);
 /// Set the initial velocity (m/s) of 1-based @p node (default zero).
-TSG_API tsg_status tsg_model_set_initial_velocity(tsg_model *model, int node,
-                                                  const double v[3]);
+TSG_API tsg_status tsg_model_set_initial_velocity(tsg_model *model, int node, const double v[3]);
 /// Set gravity (m/s², default zero).
 TSG_API tsg_status tsg_model_set_gravity(tsg_model *model, const double g[3]);
 /// Set the ground.
@@ -247,16 +246,15 @@ typedef enum {
 /// Where the last validation error is: item kind, its 0-based index in the order of
 /// addition, and the field name ("nodes", "mass", ...; "" if the item as a whole).
 /// Pointers may be NULL. The field string is static.
-TSG_API tsg_status tsg_model_error_site(const tsg_model *model, tsg_item_kind *kind,
-                                        int *index, const char **field);
+TSG_API tsg_status tsg_model_error_site(const tsg_model *model, tsg_item_kind *kind, int *index,
+                                        const char **field);
 /// Last error message of the model (never NULL; "" if none). Owned by the model.
 TSG_API const char *tsg_model_error(const tsg_model *model);
 
 /// Load a model from a YAML 1.2 or JSON file (format tsgflow/1, docs/model-format.md)
 /// and finalise it. On failure *out is NULL and @p err (may be NULL) receives one line
 /// "FILE:LINE:COL: error: message".
-TSG_API tsg_status tsg_model_load(const char *path, tsg_model **out, char *err,
-                                  size_t err_size);
+TSG_API tsg_status tsg_model_load(const char *path, tsg_model **out, char *err, size_t err_size);
 
 /// Write a model to @p path as a tsgflow/1 YAML file that tsg_model_load() reads back to
 /// the same model (strings keep the way their rest length was given). @p err (may be
@@ -297,27 +295,27 @@ typedef struct tsg_sim tsg_sim;
 /// since t = 0 and are negative for dissipation, so that
 /// kinetic + strings + gravity + ground + loads − (all works) is constant.
 typedef struct {
-  double kinetic;        ///< bars' own kinetic energy (translation + rotation)
-  double strings;        ///< elastic energy of taut strings
-  double gravity;        ///< −Σ mb g·r
-  double ground;         ///< ½ kg depth² of nodes below the ground
-  double loads;          ///< potential of the constant loads, −Σ f·x
-  double total;          ///< sum of the five above
-  double work_damping;   ///< work of string dampers
-  double work_fluid;     ///< work of all fluid forces (drag, added mass, buoyancy)
-  double work_ground;    ///< work of ground damping (and clamping)
-  double work_friction;  ///< work of joint friction
+  double kinetic;       ///< bars' own kinetic energy (translation + rotation)
+  double strings;       ///< elastic energy of taut strings
+  double gravity;       ///< −Σ mb g·r
+  double ground;        ///< ½ kg depth² of nodes below the ground
+  double loads;         ///< potential of the constant loads, −Σ f·x
+  double total;         ///< sum of the five above
+  double work_damping;  ///< work of string dampers
+  double work_fluid;    ///< work of all fluid forces (drag, added mass, buoyancy)
+  double work_ground;   ///< work of ground damping (and clamping)
+  double work_friction; ///< work of joint friction
 } tsg_energy;
 
 /// Counters and measured errors of a simulation.
 typedef struct {
-  long steps;                   ///< integrator steps taken
-  long rhs_evals;               ///< right-hand-side evaluations
-  long failed_steps;            ///< rejected steps (error test or convergence)
-  double max_bar_length_error;  ///< m, largest |‖b‖ − l| seen at output times and steps
-  double max_constraint_error;  ///< m, largest |P n − d| seen
-  double first_ground_contact;  ///< s, first time a node was below the ground; < 0 if never
-  double last_step;             ///< s, last step size
+  long steps;                  ///< integrator steps taken
+  long rhs_evals;              ///< right-hand-side evaluations
+  long failed_steps;           ///< rejected steps (error test or convergence)
+  double max_bar_length_error; ///< m, largest |‖b‖ − l| seen at output times and steps
+  double max_constraint_error; ///< m, largest |P n − d| seen
+  double first_ground_contact; ///< s, first time a node was below the ground; < 0 if never
+  double last_step;            ///< s, last step size
 } tsg_stats;
 
 /// Create a simulation at t = 0 from the model's initial state. @p options may be NULL

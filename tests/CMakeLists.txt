@@ -1,6 +1,9 @@
 # Every tests/<module>/test_*.c is one ctest executable (named module_file), linked with
 # the static library and allowed to include private headers from src/.
 # Every tests/cli/*.sh is a ctest script run with the tsgflow binary and the source dir.
+# Labels: "c" or "cli"; C tests are "quick" (run by `make memcheck` under valgrind, so
+# seconds natively) except those listed in TSG_SLOW_TESTS, which are "slow".
+set(TSG_SLOW_TESTS dynamics_test_analytic dynamics_test_invariants plots_test_plots)
 file(GLOB_RECURSE TSG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.c)
 foreach(src ${TSG_TEST_SOURCES})
   get_filename_component(dir ${src} DIRECTORY)
@@ -15,6 +18,11 @@ foreach(src ${TSG_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS})
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  if(name IN_LIST TSG_SLOW_TESTS)
+    set_tests_properties(${name} PROPERTIES LABELS "c;slow")
+  else()
+    set_tests_properties(${name} PROPERTIES LABELS "c;quick")
+  endif()
 endforeach()
 
 string(REPLACE ";" " " TSG_SAN_FLAGS_STR "${TSG_SAN_FLAGS}")
@@ -23,7 +31,7 @@ foreach(script ${TSG_CLI_TESTS})
   get_filename_component(base ${script} NAME_WE)
   add_test(NAME cli_${base}
            COMMAND bash ${script} $<TARGET_FILE:tsgflow> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${base}.work)
-  set_tests_properties(cli_${base} PROPERTIES TIMEOUT 300)
+  set_tests_properties(cli_${base} PROPERTIES TIMEOUT 300 LABELS cli)
   if(TSG_SANITIZE)
     # scripts that compile against the library (install_consumer) need the same flags
     set_tests_properties(cli_${base} PROPERTIES ENVIRONMENT "TSG_SANITIZE_FLAGS=${TSG_SAN_FLAGS_STR}")

@@ -3,8 +3,8 @@
 
 const char *tsg_status_string(tsg_status status) {
   switch (status) {
-#define TSG_X_CASE(name, value, msg)                                                   \
-  case name:                                                                           \
+#define TSG_X_CASE(name, value, msg)                                                               \
+  case name:                                                                                       \
     return msg;
     TSG_STATUS_LIST(TSG_X_CASE)
 #undef TSG_X_CASE
@@ -12,4 +12,6 @@ const char *tsg_status_string(tsg_status status) {
   return "unknown status";
 }
 
-const char *tsg_version(void) { return TSG_VERSION_STRING; }
+const char *tsg_version(void) {
+  return TSG_VERSION_STRING;
+}

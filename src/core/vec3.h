@@ -9,7 +9,9 @@
 static inline double v3_dot(const double *a, const double *b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
-static inline double v3_norm(const double *a) { return sqrt(v3_dot(a, a)); }
+static inline double v3_norm(const double *a) {
+  return sqrt(v3_dot(a, a));
+}
 static inline void v3_sub(const double *a, const double *b, double *out) {
   out[0] = a[0] - b[0];
   out[1] = a[1] - b[1];
@@ -60,7 +62,8 @@ static inline void v3_bar_mass_solve(const double *b, double inv_l2, double mb, 
 static inline void v3_bar_mass_mul(const double *b, double inv_l2, double mb, double mA,
                                    const double *v, double *out) {
   double s = v3_dot(b, v) * inv_l2;
-  for (int k = 0; k < 3; k++) out[k] = mb * v[k] + mA * (v[k] - s * b[k]);
+  for (int k = 0; k < 3; k++)
+    out[k] = mb * v[k] + mA * (v[k] - s * b[k]);
 }
 
 #endif

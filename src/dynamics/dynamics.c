@@ -610,4 +610,6 @@ tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *n
   return st;
 }
 
-void tsgi_dyn_set_rest_lengths(tsgi_dyn *d, const double *l0) { d->l0 = l0 ? l0 : d->m->s_l0; }
+void tsgi_dyn_set_rest_lengths(tsgi_dyn *d, const double *l0) {
+  d->l0 = l0 ? l0 : d->m->s_l0;
+}

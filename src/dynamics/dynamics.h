@@ -21,8 +21,8 @@ tsg_solver tsgi_dyn_solver(const tsgi_dyn *d);
 /// Accelerations at (t, n, nd): ndd (6 nb, may be NULL) and the reduced accelerations
 /// qdd = P⊥ᵀ ndd (nr, may be NULL). Returns TSG_ERR_SINGULAR if the constrained system
 /// cannot be solved.
-tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *nd,
-                         double *ndd, double *qdd);
+tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *nd, double *ndd,
+                         double *qdd);
 
 /// Use @p l0 (ns rest lengths, owned by the caller; NULL: the model's) from now on.
 void tsgi_dyn_set_rest_lengths(tsgi_dyn *d, const double *l0);

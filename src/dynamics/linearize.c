@@ -33,7 +33,8 @@ tsg_status tsgi_modes(const tsg_model *m, const double *n, tsgi_mode *modes, int
   double *wr = malloc(sizeof(double) * (size_t)N), *wi = malloc(sizeof(double) * (size_t)N);
   if (!J || !q || !qp || !nf || !vf || !a1 || !a2 || !wr || !wi) st = TSG_ERR_NOMEM;
   double scale = 0;
-  for (int i = 0; i < m->nb; i++) scale = fmax(scale, m->L[i]);
+  for (int i = 0; i < m->nb; i++)
+    scale = fmax(scale, m->L[i]);
   if (!st) {
     tsgi_reduce(m, n, q, 0);
     memset(q + nr, 0, sizeof(double) * (size_t)nr);
@@ -48,7 +49,8 @@ tsg_status tsgi_modes(const tsg_model *m, const double *n, tsgi_mode *modes, int
       }
       /* column j: d/dy_j of [q̇; q̈] */
       if (j >= nr) J[(size_t)j * N + (size_t)(j - nr)] = 1.0;
-      for (int i = 0; i < nr; i++) J[(size_t)j * N + (size_t)(nr + i)] = (a1[i] - a2[i]) / (2 * h);
+      for (int i = 0; i < nr; i++)
+        J[(size_t)j * N + (size_t)(nr + i)] = (a1[i] - a2[i]) / (2 * h);
     }
   }
   if (!st) {
@@ -57,7 +59,8 @@ tsg_status tsgi_modes(const tsg_model *m, const double *n, tsgi_mode *modes, int
   }
   if (!st) {
     double big = 0;
-    for (int k = 0; k < N; k++) big = fmax(big, hypot(wr[k], wi[k]));
+    for (int k = 0; k < N; k++)
+      big = fmax(big, hypot(wr[k], wi[k]));
     int c = 0;
     for (int k = 0; k < N; k++) {
       double mag = hypot(wr[k], wi[k]);

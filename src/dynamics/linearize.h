@@ -7,9 +7,9 @@
 
 /// One mode of the linearised first-order system ẏ = J y, y = [δnc; δṅc].
 typedef struct {
-  double freq_hz;    ///< damped natural frequency Im(λ)/2π
-  double omega_n;    ///< |λ|, rad/s
-  double damping;    ///< damping ratio −Re(λ)/|λ|
+  double freq_hz; ///< damped natural frequency Im(λ)/2π
+  double omega_n; ///< |λ|, rad/s
+  double damping; ///< damping ratio −Re(λ)/|λ|
 } tsgi_mode;
 
 /// Modes of the model linearised at bar-end coordinates @p n (at rest) by central

@@ -13,8 +13,8 @@
 
 #include "core/vec3.h"
 
-void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double x[3],
-                         double t, double u[3], double dudt[3]) {
+void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double x[3], double t,
+                         double u[3], double dudt[3]) {
   memcpy(u, f->velocity, 3 * sizeof(double));
   if (dudt) dudt[0] = dudt[1] = dudt[2] = 0;
   switch (f->flow) {
@@ -63,7 +63,7 @@ static void strip_forces(const tsg_fluid_def *f, const double g[3], double t,
   for (int half = 0; half < 2; half++)
     for (int q = 0; q < 4; q++) {
       double s = half ? 0.5 * gauss4_x[q] : -0.5 * gauss4_x[q]; /* in [−½, ½] */
-      double w = 0.5 * gauss4_w[q] * l;                          /* metres of bar */
+      double w = 0.5 * gauss4_w[q] * l;                         /* metres of bar */
       double x[3], xd[3], u[3], v[3], vt[3], vn[3], fl[3], arm[3], m[3];
       for (int k = 0; k < 3; k++) {
         x[k] = in->r[k] + s * in->b[k];
@@ -89,8 +89,8 @@ static void centre_forces(const tsg_fluid_def *f, const double *vt, const double
                           const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
   const double rho = f->density, mu = f->viscosity, l = in->L, d = in->d;
   double vn_norm = v3_norm(vn);
-  v3_scale(vn, -f->c_pressure * 0.5 * rho * l * d * vn_norm, fR);              /* eq. 28 */
-  v3_axpy(-2.7 * f->c_tangential * l * sqrt(rho * mu * d * vn_norm), vt, fR); /* eq. 27 */
+  v3_scale(vn, -f->c_pressure * 0.5 * rho * l * d * vn_norm, fR);                   /* eq. 28 */
+  v3_axpy(-2.7 * f->c_tangential * l * sqrt(rho * mu * d * vn_norm), vt, fR);       /* eq. 27 */
   v3_scale(in->omega, -f->c_pressure * rho * d * l * l * l * vn_norm / 12.0, tauR); /* eq. 29 */
 }
 
@@ -101,8 +101,10 @@ void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,
   v3_sub(in->rd, u, v);
   v3_scale(in->b, v3_dot(in->b, v) * in->inv_l2, vt);
   v3_sub(v, vt, vn);
-  if (f->strip) strip_forces(f, g, t, in, fR, tauR);
-  else centre_forces(f, vt, vn, in, fR, tauR);
+  if (f->strip)
+    strip_forces(f, g, t, in, fR, tauR);
+  else
+    centre_forces(f, vt, vn, in, fR, tauR);
   /* added-mass coupling of axial sliding and rotation (eq. 28, MODEL.md §2) */
   double wxvt[3];
   v3_cross(in->omega, vt, wxvt);

@@ -7,8 +7,8 @@
 
 /// Fluid velocity u(x, t) (m/s) and its local acceleration ∂u/∂t (m/s², may be NULL).
 /// @p g is the gravity vector (used by the wave dispersion relation).
-void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double x[3],
-                         double t, double u[3], double dudt[3]);
+void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double x[3], double t,
+                         double u[3], double dudt[3]);
 
 /// Per-bar inputs of the fluid model.
 typedef struct {

@@ -24,8 +24,8 @@ double tsgi_string_tension(const tsg_model *m, const double *l0, int s, const do
   return t > 0 ? t : 0.0;
 }
 
-void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n,
-                       const double *nd, double *f, tsgi_power *pw) {
+void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n, const double *nd,
+                       double *f, tsgi_power *pw) {
   if (!l0) l0 = m->s_l0;
   memcpy(f, m->w, sizeof(double) * (size_t)m->ncoord);
   double p_damp = 0, p_ground = 0;
@@ -55,7 +55,8 @@ void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n,
       double fz = spring - gr->damping * zd;
       if (gr->clamp && fz < 0) fz = 0; /* the ground pushes, never pulls */
       p_ground += (fz - spring) * zd;
-      for (int p = s0; p < s1; p++) f[3 * m->fnode_ends[p] + 2] += fz / (double)(s1 - s0);
+      for (int p = s0; p < s1; p++)
+        f[3 * m->fnode_ends[p] + 2] += fz / (double)(s1 - s0);
     }
   }
   if (pw) {
@@ -64,15 +65,16 @@ void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n,
   }
 }
 
-void tsgi_friction_torques(const tsg_model *m, const double *omega, double *tau,
-                           tsgi_power *pw) {
+void tsgi_friction_torques(const tsg_model *m, const double *omega, double *tau, tsgi_power *pw) {
   double p = 0;
   for (int k = 0; k < m->nfric; k++) {
     const tsg_friction *fr = &m->fric[k];
     double rel[3];
     const double *wa = omega + 3 * fr->bar_a;
-    if (fr->bar_b >= 0) v3_sub(wa, omega + 3 * fr->bar_b, rel);
-    else memcpy(rel, wa, sizeof rel);
+    if (fr->bar_b >= 0)
+      v3_sub(wa, omega + 3 * fr->bar_b, rel);
+    else
+      memcpy(rel, wa, sizeof rel);
     v3_axpy(-fr->eta, rel, tau + 3 * fr->bar_a);
     if (fr->bar_b >= 0) v3_axpy(fr->eta, rel, tau + 3 * fr->bar_b);
     p -= fr->eta * v3_dot(rel, rel);
@@ -80,8 +82,7 @@ void tsgi_friction_torques(const tsg_model *m, const double *omega, double *tau,
   if (pw) pw->friction += p;
 }
 
-void tsgi_potential_energy(const tsg_model *m, const double *l0, const double *n,
-                           double *strings,
+void tsgi_potential_energy(const tsg_model *m, const double *l0, const double *n, double *strings,
                            double *gravity, double *ground, double *loads) {
   double es = 0, eg = 0, egr = 0, el = 0;
   for (int s = 0; s < m->ns; s++) {
@@ -114,6 +115,7 @@ void tsgi_potential_energy(const tsg_model *m, const double *l0, const double *n
 double tsgi_ground_clearance(const tsg_model *m, const double *n) {
   if (!m->ground.enabled) return INFINITY;
   double z = INFINITY;
-  for (int e = 0; e < 2 * m->nb; e++) z = fmin(z, n[3 * e + 2] - m->ground.height);
+  for (int e = 0; e < 2 * m->nb; e++)
+    z = fmin(z, n[3 * e + 2] - m->ground.height);
   return z;
 }

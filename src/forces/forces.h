@@ -16,8 +16,8 @@ typedef struct {
 /// Nodal forces f (6 nb) at bar-end coordinates n, velocities nd: constant w, strings
 /// with damping while taut, ground. @p l0 holds the strings' rest lengths (NULL: the
 /// model's; actuated strings pass their own). Adds the powers to *pw (may be NULL).
-void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n,
-                       const double *nd, double *f, tsgi_power *pw);
+void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n, const double *nd,
+                       double *f, tsgi_power *pw);
 
 /// Tension of string s (N, >= 0, damping included while taut); l0 as above.
 double tsgi_string_tension(const tsg_model *m, const double *l0, int s, const double *n,
@@ -25,12 +25,10 @@ double tsgi_string_tension(const tsg_model *m, const double *l0, int s, const do
 
 /// Joint-friction torques (eq. 49-50) added to tau (3 nb) from angular velocities omega
 /// (3 nb). Adds the power to *pw (may be NULL).
-void tsgi_friction_torques(const tsg_model *m, const double *omega, double *tau,
-                           tsgi_power *pw);
+void tsgi_friction_torques(const tsg_model *m, const double *omega, double *tau, tsgi_power *pw);
 
 /// Potential energies: strings, gravity (−Σ w·x over gravity only), ground, loads.
-void tsgi_potential_energy(const tsg_model *m, const double *l0, const double *n,
-                           double *strings,
+void tsgi_potential_energy(const tsg_model *m, const double *l0, const double *n, double *strings,
                            double *gravity, double *ground, double *loads);
 
 /// Height of the lowest model node above the ground (m); +inf without ground.

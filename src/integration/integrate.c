@@ -19,9 +19,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <unistd.h>
 
 #include "core/vec3.h"
 
@@ -40,8 +40,7 @@ static void sim_fail(tsg_sim *s, const char *fmt, ...) {
 }
 
 /* Integrator messages go into the simulation's error text, never to stderr. */
-static void err_handler(int code, const char *module, const char *function, char *msg,
-                        void *data) {
+static void err_handler(int code, const char *module, const char *function, char *msg, void *data) {
   tsg_sim *s = data;
   (void)code;
   snprintf(s->solver_msg, sizeof s->solver_msg, "%s (%s, %s)", msg, function, module);
@@ -121,7 +120,9 @@ static int ground_root(double t, N_Vector yv, double *g, void *data) {
   return 0;
 }
 
-static int is_erk(const tsg_sim *s) { return s->o.method != TSG_METHOD_BDF; }
+static int is_erk(const tsg_sim *s) {
+  return s->o.method != TSG_METHOD_BDF;
+}
 
 static tsg_status integrator_init(tsg_sim *s, double t0) {
   const int ny = 2 * s->m->nr + NAUDIT;
@@ -132,8 +133,10 @@ static tsg_status integrator_init(tsg_sim *s, double t0) {
      loads), so that kinks in their integrands (a node leaving a clamped ground) are
      resolved too; a slack string must not change it */
   double fscale = 1.0;
-  for (int c = 0; c < s->m->ncoord; c++) fscale += fabs(s->m->w[c]);
-  for (int k = 0; k < ny; k++) a[k] = k < 2 * s->m->nr ? s->o.atol : s->o.atol * fscale;
+  for (int c = 0; c < s->m->ncoord; c++)
+    fscale += fabs(s->m->w[c]);
+  for (int k = 0; k < ny; k++)
+    a[k] = k < 2 * s->m->nr ? s->o.atol : s->o.atol * fscale;
   int flag = 0;
   if (is_erk(s)) {
     s->mem = ERKStepCreate(rhs, t0, s->y, s->ctx);
@@ -170,8 +173,10 @@ static tsg_status integrator_init(tsg_sim *s, double t0) {
     if (s->o.min_step > 0) flag |= CVodeSetMinStep(s->mem, s->o.min_step);
     s->J = SUNDenseMatrix(ny, ny, s->ctx);
     s->LS = s->J ? SUNLinSol_Dense(s->y, s->J, s->ctx) : NULL;
-    if (!s->LS) flag = -1;
-    else flag |= CVodeSetLinearSolver(s->mem, s->LS, s->J); /* difference-quotient Jacobian */
+    if (!s->LS)
+      flag = -1;
+    else
+      flag |= CVodeSetLinearSolver(s->mem, s->LS, s->J); /* difference-quotient Jacobian */
     if (s->root_active) {
       int dir = -1;
       flag |= CVodeRootInit(s->mem, 1, ground_root);
@@ -189,8 +194,10 @@ static tsg_status integrator_init(tsg_sim *s, double t0) {
 
 static void integrator_free(tsg_sim *s) {
   if (s->mem) {
-    if (is_erk(s)) ERKStepFree(&s->mem);
-    else CVodeFree(&s->mem);
+    if (is_erk(s))
+      ERKStepFree(&s->mem);
+    else
+      CVodeFree(&s->mem);
   }
   if (s->LS) SUNLinSolFree(s->LS);
   if (s->J) SUNMatDestroy(s->J);
@@ -233,7 +240,8 @@ static void integrator_counts(tsg_sim *s) {
 static tsg_status integrator_reset(tsg_sim *s, double t) {
   integrator_counts(s);
   int flag;
-  if (is_erk(s)) flag = ERKStepReset(s->mem, t, s->y);
+  if (is_erk(s))
+    flag = ERKStepReset(s->mem, t, s->y);
   else {
     s->steps_base = s->steps;
     s->failed_base = s->failed;
@@ -316,8 +324,8 @@ static tsg_status check_step(tsg_sim *s, double t) {
   for (int k = 0; k < 2 * m->nr; k++)
     if (!isfinite(y[k])) {
       int c = m->class_coords[m->class_start[k % m->nr]];
-      sim_fail(s, "at t = %.9g s: the state of node %d became %s", t,
-               m->end_file_node[c / 3] + 1, isnan(y[k]) ? "NaN" : "infinite");
+      sim_fail(s, "at t = %.9g s: the state of node %d became %s", t, m->end_file_node[c / 3] + 1,
+               isnan(y[k]) ? "NaN" : "infinite");
       return TSG_ERR_DIVERGED;
     }
   tsgi_expand(m, y, s->n, 0);
@@ -343,8 +351,9 @@ static tsg_status check_step(tsg_sim *s, double t) {
     v3_sub(s->n + 3 * m->s_node[2 * k + 1], s->n + 3 * m->s_node[2 * k], sv);
     double strain = (v3_norm(sv) - s->l0[k]) / s->l0[k];
     if (strain > m->s_strain_limit[k]) {
-      sim_fail(s, "at t = %.9g s: string %d (nodes %d-%d) is stretched to strain %.4g, past "
-                  "its limit %.4g",
+      sim_fail(s,
+               "at t = %.9g s: string %d (nodes %d-%d) is stretched to strain %.4g, past "
+               "its limit %.4g",
                t, k + 1, m->strings[k].nodes[0], m->strings[k].nodes[1], strain,
                m->s_strain_limit[k]);
       return TSG_ERR_DIVERGED;
@@ -376,8 +385,8 @@ void tsg_sim_destroy(tsg_sim **ps) {
   *ps = NULL;
 }
 
-tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_sim **out,
-                          char *err, size_t err_size) {
+tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_sim **out, char *err,
+                          size_t err_size) {
   if (err && err_size) err[0] = 0;
   if (!m || !out) return TSG_ERR_ARG;
   *out = NULL;
@@ -388,7 +397,8 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   s->o = opt ? *opt : m->sim;
   s->first_contact = -1;
   if (!(s->o.rtol > 0) || !(s->o.atol > 0) || !(s->o.t_end > 0) || s->o.max_steps <= 0) {
-    if (err && err_size) snprintf(err, err_size, "invalid simulation options (rtol, atol, t_end > 0)");
+    if (err && err_size)
+      snprintf(err, err_size, "invalid simulation options (rtol, atol, t_end > 0)");
     free(s);
     return TSG_ERR_ARG;
   }
@@ -428,7 +438,8 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
     double *y = N_VGetArrayPointer(s->y);
     tsgi_reduce(m, m->n0, y, 0); /* eq. 90 */
     tsgi_reduce(m, m->v0, y + m->nr, 1);
-    for (int k = 0; k < NAUDIT; k++) y[2 * m->nr + k] = 0;
+    for (int k = 0; k < NAUDIT; k++)
+      y[2 * m->nr + k] = 0;
     N_VScale(1.0, s->y, s->yout);
     /* the constrained system must be solvable at the start */
     tsgi_expand(m, y, s->n, 0);
@@ -450,8 +461,7 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
     s->max_con_err = constraint_drift(m, s->n);
   }
   if (st) {
-    if (err && err_size)
-      snprintf(err, err_size, "%s", s->err[0] ? s->err : tsg_status_string(st));
+    if (err && err_size) snprintf(err, err_size, "%s", s->err[0] ? s->err : tsg_status_string(st));
     tsg_sim_destroy(&s);
     return st;
   }
@@ -476,8 +486,9 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
     if (flag < 0) {
       integrator_counts(s);
       if (s->ctrl_status <= -1000000)
-        sim_fail(s, "at t = %.9g s: the controller gave string %d a rest length that is not "
-                    "a positive number",
+        sim_fail(s,
+                 "at t = %.9g s: the controller gave string %d a rest length that is not "
+                 "a positive number",
                  s->tn, -s->ctrl_status - 1000000 + 1);
       else if (s->ctrl_status < 0)
         sim_fail(s, "at t = %.9g s: the controller stopped the run (it returned %d)", s->tn,
@@ -485,12 +496,14 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
       else if (s->rhs_status == TSG_ERR_SINGULAR)
         sim_fail(s, "at t = %.9g s: the constrained system became singular", tret);
       else if (s->rhs_status == TSG_ERR_DIVERGED)
-        sim_fail(s, "at t = %.9g s: the state or acceleration of node %d became non-finite "
-                    "(NaN or Inf): the simulation diverged",
+        sim_fail(s,
+                 "at t = %.9g s: the state or acceleration of node %d became non-finite "
+                 "(NaN or Inf): the simulation diverged",
                  isfinite(s->bad_time) ? s->bad_time : s->tn, s->bad_node);
       else if (flag == ARK_ERR_FAILURE || flag == CV_ERR_FAILURE)
-        sim_fail(s, "at t = %.9g s: the step size cannot shrink below its floor %.3g s "
-                    "without failing the error test",
+        sim_fail(s,
+                 "at t = %.9g s: the step size cannot shrink below its floor %.3g s "
+                 "without failing the error test",
                  s->tn, s->o.min_step);
       else
         sim_fail(s, "at t = %.9g s: the integrator failed (flag %d): %s", s->tn, flag,
@@ -501,8 +514,10 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
     if (flag == ARK_ROOT_RETURN || flag == CV_ROOT_RETURN) {
       if (s->first_contact < 0) s->first_contact = tret;
       /* one contact time is all we report: stop looking for roots */
-      if (is_erk(s)) ERKStepRootInit(s->mem, 0, NULL);
-      else CVodeRootInit(s->mem, 0, NULL);
+      if (is_erk(s))
+        ERKStepRootInit(s->mem, 0, NULL);
+      else
+        CVodeRootInit(s->mem, 0, NULL);
       s->root_active = 0;
     }
     tsg_status st = check_step(s, tret);
@@ -525,7 +540,8 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
       }
     }
   }
-  if (t == s->tn) N_VScale(1.0, s->y, s->yout); /* e.g. t = 0 before any step */
+  if (t == s->tn)
+    N_VScale(1.0, s->y, s->yout); /* e.g. t = 0 before any step */
   else {
     int flag = integrator_dky(s, t, s->yout);
     if (flag) {
@@ -548,9 +564,13 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
   return TSG_OK;
 }
 
-double tsg_sim_time(const tsg_sim *s) { return s ? s->t : NAN; }
+double tsg_sim_time(const tsg_sim *s) {
+  return s ? s->t : NAN;
+}
 
-const char *tsg_sim_error(const tsg_sim *s) { return s ? s->err : "no simulation"; }
+const char *tsg_sim_error(const tsg_sim *s) {
+  return s ? s->err : "no simulation";
+}
 
 void tsg_sim_interrupt(tsg_sim *s) {
   if (s) s->interrupt = 1;
@@ -599,7 +619,8 @@ tsg_status tsg_sim_get_accelerations(tsg_sim *s, double *acc) {
 tsg_status tsg_sim_get_tensions(tsg_sim *s, double *tension) {
   if (!s || !tension) return TSG_ERR_ARG;
   output_full(s);
-  for (int k = 0; k < s->m->ns; k++) tension[k] = tsgi_string_tension(s->m, active_l0(s), k, s->n, s->nd);
+  for (int k = 0; k < s->m->ns; k++)
+    tension[k] = tsgi_string_tension(s->m, active_l0(s), k, s->n, s->nd);
   return TSG_OK;
 }
 
@@ -611,7 +632,8 @@ tsg_status tsg_sim_get_energy(tsg_sim *s, tsg_energy *e) {
   for (int i = 0; i < m->nb; i++) {
     const double *v1 = s->nd + 6 * i, *v2 = v1 + 3;
     double rd[3], bd[3];
-    for (int k = 0; k < 3; k++) rd[k] = 0.5 * (v1[k] + v2[k]);
+    for (int k = 0; k < 3; k++)
+      rd[k] = 0.5 * (v1[k] + v2[k]);
     v3_sub(v2, v1, bd);
     ke += 0.5 * m->mb[i] * (v3_dot(rd, rd) + v3_dot(bd, bd) / 12.0);
   }
@@ -647,8 +669,10 @@ tsg_status tsg_sim_set_state(tsg_sim *s, const double *xyz, const double *vel) {
   for (int e = 0; e < 2 * m->nb; e++) {
     int f = m->end_file_node[e];
     memcpy(s->n + 3 * e, xyz + 3 * f, 3 * sizeof(double));
-    if (vel) memcpy(s->nd + 3 * e, vel + 3 * f, 3 * sizeof(double));
-    else memset(s->nd + 3 * e, 0, 3 * sizeof(double));
+    if (vel)
+      memcpy(s->nd + 3 * e, vel + 3 * f, 3 * sizeof(double));
+    else
+      memset(s->nd + 3 * e, 0, 3 * sizeof(double));
   }
   for (int k = 0; k < 3 * m->n_nodes; k++)
     if (!isfinite(xyz[k]) || (vel && !isfinite(vel[k]))) {
@@ -657,7 +681,8 @@ tsg_status tsg_sim_set_state(tsg_sim *s, const double *xyz, const double *vel) {
     }
   int w;
   double scale = 0;
-  for (int i = 0; i < m->nb; i++) scale = fmax(scale, m->L[i]);
+  for (int i = 0; i < m->nb; i++)
+    scale = fmax(scale, m->L[i]);
   double e = bar_drift(m, s->n, &w);
   if (e > 1e-9 * scale) {
     sim_fail(s, "tsg_sim_set_state: bar %d would change length by %.3g m", w + 1, e);
@@ -700,7 +725,8 @@ static unsigned long model_fingerprint(const tsg_model *m) {
     double v = m->n0[c];
     unsigned char b[sizeof v];
     memcpy(b, &v, sizeof v);
-    for (size_t k = 0; k < sizeof v; k++) h = (h ^ b[k]) * 1099511628211UL;
+    for (size_t k = 0; k < sizeof v; k++)
+      h = (h ^ b[k]) * 1099511628211UL;
   }
   return h ^ (unsigned long)m->nr ^ ((unsigned long)m->ns << 20);
 }
@@ -718,9 +744,10 @@ tsg_status tsg_sim_save(tsg_sim *s, const char *path) {
   const int ny = 2 * s->m->nr + NAUDIT;
   const double *y = N_VGetArrayPointer(s->yout);
   fprintf(f, "%s\nfingerprint %lu\nny %d\nt %a\n", CKPT_MAGIC, model_fingerprint(s->m), ny, s->t);
-  fprintf(f, "counts %ld %ld %ld\nerrors %a %a %a\nroot %d\n", s->steps, s->rhs_evals,
-          s->failed, s->max_bar_err, s->max_con_err, s->first_contact, s->root_active);
-  for (int k = 0; k < ny; k++) fprintf(f, "%a\n", y[k]);
+  fprintf(f, "counts %ld %ld %ld\nerrors %a %a %a\nroot %d\n", s->steps, s->rhs_evals, s->failed,
+          s->max_bar_err, s->max_con_err, s->first_contact, s->root_active);
+  for (int k = 0; k < ny; k++)
+    fprintf(f, "%a\n", y[k]);
   fputs("end\n", f);
   int bad = ferror(f) != 0;
   bad |= fflush(f) != 0;

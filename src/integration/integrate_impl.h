@@ -21,15 +21,15 @@ struct tsg_sim {
   void *mem;     /* ARKODE ERKStep or CVODE memory */
   SUNMatrix J;
   SUNLinearSolver LS;
-  double t;  /* time of the output state */
-  double tn; /* time the integrator has reached */
+  double t;             /* time of the output state */
+  double tn;            /* time the integrator has reached */
   double *n, *nd, *ndd; /* full-coordinate scratch */
   double *l0;           /* rest lengths in force (ns) */
   double *l0_ctrl;      /* rest lengths from the controller at the last evaluation */
   double *fxyz, *fvel;  /* file-node scratch for the controller */
   tsg_controller_fn ctrl;
   void *ctrl_user;
-  int ctrl_status;      /* last non-zero return of the controller */
+  int ctrl_status; /* last non-zero return of the controller */
   long rhs_evals, steps, failed, steps_base, failed_base;
   double last_h;
   double max_bar_err, max_con_err, first_contact;

@@ -1216,8 +1216,8 @@ typedef struct {
  * buffer into the arena. libfyaml 0.7.12 leaks memory when it unescapes such a scalar
  * itself (a fuzz finding, tests/bad-input/bar-mass-quoted-escapes.yaml). NULL when the
  * scalar spans lines (folding applies: libfyaml's own text is used then). */
-static const char *single_quoted_text(loader *L, struct fy_token *tok, const char *buf,
-                                      size_t len, size_t *tl) {
+static const char *single_quoted_text(loader *L, struct fy_token *tok, const char *buf, size_t len,
+                                      size_t *tl) {
   const struct fy_mark *a = fy_token_start_mark(tok), *b = fy_token_end_mark(tok);
   if (!a || !b || b->input_pos > len || a->input_pos >= b->input_pos) return NULL;
   /* libfyaml's start mark is after the opening quote for 0.7.12, at it for others:
@@ -1228,8 +1228,10 @@ static const char *single_quoted_text(loader *L, struct fy_token *tok, const cha
     if (buf[s] != '\'') return NULL;
     s++;
   }
-  if (e > s && buf[e - 1] == '\'') e--;
-  else return NULL;
+  if (e > s && buf[e - 1] == '\'')
+    e--;
+  else
+    return NULL;
   if (s > e || memchr(buf + s, '\n', e - s) || memchr(buf + s, '\r', e - s)) return NULL;
   char *out = arena_alloc(L, e - s + 1);
   if (!out) return NULL;
@@ -1310,8 +1312,7 @@ static int parse_tree(loader *L, const char *buf, size_t len, int json) {
              (libfyaml issues #350, #371, #385): do not ask for it */
           n->block = style == FYSS_LITERAL || style == FYSS_FOLDED;
           const char *tx = NULL;
-          if (tok && style == FYSS_SINGLE_QUOTED)
-            tx = single_quoted_text(L, tok, buf, len, &tl);
+          if (tok && style == FYSS_SINGLE_QUOTED) tx = single_quoted_text(L, tok, buf, len, &tl);
           if (!tx && tok && !n->block) tx = fy_token_get_text(tok, &tl);
           if (!tx) tl = 0;
           uintptr_t a = (uintptr_t)tx, b0 = (uintptr_t)buf;

@@ -53,31 +53,40 @@ int tsgi_solver_parse(const char *name, tsg_solver *out) {
 
 void tsgi_csv_header(FILE *f, int nodes) {
   fputs("t", f);
-  for (int i = 1; i <= nodes; i++) fprintf(f, ",n%d_x,n%d_y,n%d_z", i, i, i);
-  for (int i = 1; i <= nodes; i++) fprintf(f, ",n%d_vx,n%d_vy,n%d_vz", i, i, i);
+  for (int i = 1; i <= nodes; i++)
+    fprintf(f, ",n%d_x,n%d_y,n%d_z", i, i, i);
+  for (int i = 1; i <= nodes; i++)
+    fprintf(f, ",n%d_vx,n%d_vy,n%d_vz", i, i, i);
   fputc('\n', f);
 }
 
 void tsgi_csv_row(FILE *f, double t, int nodes, const double *xyz, const double *vel) {
   fprintf(f, "%.17g", t);
-  for (int k = 0; k < 3 * nodes; k++) fprintf(f, ",%.17g", xyz[k]);
-  for (int k = 0; k < 3 * nodes; k++) fprintf(f, ",%.17g", vel[k]);
+  for (int k = 0; k < 3 * nodes; k++)
+    fprintf(f, ",%.17g", xyz[k]);
+  for (int k = 0; k < 3 * nodes; k++)
+    fprintf(f, ",%.17g", vel[k]);
   fputc('\n', f);
 }
 
 /* JSON number, or null for non-finite values. */
 static void jnum(FILE *f, double v) {
-  if (isfinite(v)) fprintf(f, "%.17g", v);
-  else fputs("null", f);
+  if (isfinite(v))
+    fprintf(f, "%.17g", v);
+  else
+    fputs("null", f);
 }
 
 static void jstr(FILE *f, const char *s) {
   fputc('"', f);
   for (; s && *s; s++) {
     unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c < 0x20) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
+    if (c == '"' || c == '\\')
+      fprintf(f, "\\%c", c);
+    else if (c < 0x20)
+      fprintf(f, "\\u%04x", c);
+    else
+      fputc(c, f);
   }
   fputc('"', f);
 }
@@ -108,7 +117,8 @@ static void jenergy(FILE *f, const char *key, const tsg_energy *e) {
 
 static void jints(FILE *f, const int *v, int n) {
   fputc('[', f);
-  for (int i = 0; i < n; i++) fprintf(f, "%s%d", i ? ", " : "", v[i]);
+  for (int i = 0; i < n; i++)
+    fprintf(f, "%s%d", i ? ", " : "", v[i]);
   fputc(']', f);
 }
 
@@ -122,8 +132,10 @@ int tsgi_summary_write(const char *path, const tsgi_summary *s) {
   fputs("{\n  \"format\": \"tsgflow-summary/1\",\n  \"status\": ", f);
   jstr(f, s->status);
   fputs(",\n  \"reason\": ", f);
-  if (s->reason) jstr(f, s->reason);
-  else fputs("null", f);
+  if (s->reason)
+    jstr(f, s->reason);
+  else
+    fputs("null", f);
   fputs(",\n  \"model\": ", f);
   jstr(f, s->model);
   fprintf(f, ",\n  \"version\": \"%s\",\n  \"method\": ", tsg_version());
@@ -143,8 +155,8 @@ int tsgi_summary_write(const char *path, const tsgi_summary *s) {
   fprintf(f, ",\n  \"rows\": %d", s->rows);
   fprintf(f, ",\n  \"nodes\": %d,\n  \"bars\": %d,\n  \"strings\": %d,\n  \"dof\": %d",
           s->info.nodes, s->info.bars, s->info.strings, s->info.dof);
-  fprintf(f, ",\n  \"steps\": %ld,\n  \"rhs_evals\": %ld,\n  \"failed_steps\": %ld",
-          s->stats.steps, s->stats.rhs_evals, s->stats.failed_steps);
+  fprintf(f, ",\n  \"steps\": %ld,\n  \"rhs_evals\": %ld,\n  \"failed_steps\": %ld", s->stats.steps,
+          s->stats.rhs_evals, s->stats.failed_steps);
   fputs(",\n  \"wall_seconds\": ", f);
   jnum(f, s->wall_seconds);
   fputs(",\n  \"max_bar_length_error\": ", f);
@@ -152,8 +164,10 @@ int tsgi_summary_write(const char *path, const tsgi_summary *s) {
   fputs(",\n  \"max_constraint_error\": ", f);
   jnum(f, s->stats.max_constraint_error);
   fputs(",\n  \"first_ground_contact\": ", f);
-  if (s->stats.first_ground_contact >= 0) jnum(f, s->stats.first_ground_contact);
-  else fputs("null", f);
+  if (s->stats.first_ground_contact >= 0)
+    jnum(f, s->stats.first_ground_contact);
+  else
+    fputs("null", f);
   fputs(",\n  \"initial_energy\": ", f);
   jnum(f, e0->total);
   fputs(",\n  \"final_energy\": ", f);

@@ -4,8 +4,8 @@
  * the same tsg_model_finalize(), so there is one validation. Errors name the item and
  * field (tsg_model_error_site) so that the loader can point at the file's line.
  */
-#include "model/model_impl.h"
 #include "core/vec3.h"
+#include "model/model_impl.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -176,10 +176,10 @@ static int finite3(const double v[3]) {
   return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
 }
 
-#define CHECK_OPEN(m)                                                                  \
-  do {                                                                                 \
-    if (!(m)) return TSG_ERR_ARG;                                                      \
-    if ((m)->finalized) return TSG_ERR_STATE;                                          \
+#define CHECK_OPEN(m)                                                                              \
+  do {                                                                                             \
+    if (!(m)) return TSG_ERR_ARG;                                                                  \
+    if ((m)->finalized) return TSG_ERR_STATE;                                                      \
   } while (0)
 
 tsg_status tsg_model_add_node(tsg_model *m, const double xyz[3], int *id) {
@@ -208,8 +208,7 @@ tsg_status tsg_model_add_bar(tsg_model *m, const tsg_bar_def *bar) {
 tsg_status tsg_model_add_string(tsg_model *m, const tsg_string_def *s) {
   CHECK_OPEN(m);
   if (!s) return TSG_ERR_ARG;
-  if (grow((void **)&m->strings, &m->cap_strings, m->n_strings, sizeof *s))
-    return TSG_ERR_NOMEM;
+  if (grow((void **)&m->strings, &m->cap_strings, m->n_strings, sizeof *s)) return TSG_ERR_NOMEM;
   m->strings[m->n_strings++] = *s;
   return TSG_OK;
 }
@@ -228,8 +227,7 @@ tsg_status tsg_model_add_load(tsg_model *m, int node, const double force[3]) {
   int cap = m->cap_loads;
   if (grow((void **)&m->load_node, &cap, m->n_loads, sizeof(int))) return TSG_ERR_NOMEM;
   cap = m->cap_loads;
-  if (grow((void **)&m->load_force, &cap, m->n_loads, 3 * sizeof(double)))
-    return TSG_ERR_NOMEM;
+  if (grow((void **)&m->load_force, &cap, m->n_loads, 3 * sizeof(double))) return TSG_ERR_NOMEM;
   m->cap_loads = cap;
   m->load_node[m->n_loads] = node;
   memcpy(m->load_force + 3 * m->n_loads, force, 3 * sizeof(double));
@@ -283,7 +281,9 @@ tsg_status tsg_model_sim_options(const tsg_model *m, tsg_sim_options *out) {
   return TSG_OK;
 }
 
-const char *tsg_model_error(const tsg_model *m) { return m ? m->err : "no model"; }
+const char *tsg_model_error(const tsg_model *m) {
+  return m ? m->err : "no model";
+}
 
 tsg_status tsg_model_error_site(const tsg_model *m, tsg_item_kind *kind, int *index,
                                 const char **field) {
@@ -340,12 +340,10 @@ static int cmp_bar_pair(const void *pa, const void *pb) {
 static tsg_status validate_items(tsg_model *m) {
   tsg_status st;
   const double scale = model_scale(m); /* once: it visits every node */
-  if (m->n_bars == 0)
-    return tsgi_model_fail(m, TSG_ITEM_BAR, -1, "", "the model has no bars");
+  if (m->n_bars == 0) return tsgi_model_fail(m, TSG_ITEM_BAR, -1, "", "the model has no bars");
   for (int i = 0; i < m->n_nodes; i++)
     if (!finite3(m->node_xyz + 3 * i))
-      return tsgi_model_fail(m, TSG_ITEM_NODE, i, "", "node %d has a non-finite coordinate",
-                             i + 1);
+      return tsgi_model_fail(m, TSG_ITEM_NODE, i, "", "node %d has a non-finite coordinate", i + 1);
   for (int i = 0; i < m->n_nodes; i++)
     if (!finite3(m->node_vel + 3 * i))
       return tsgi_model_fail(m, TSG_ITEM_VELOCITY, i, "",
@@ -368,8 +366,8 @@ static tsg_status validate_items(tsg_model *m) {
     double l = dist3(m->node_xyz + 3 * (b->nodes[0] - 1), m->node_xyz + 3 * (b->nodes[1] - 1));
     if (!(l > 1e-9 * scale))
       return tsgi_model_fail(m, TSG_ITEM_BAR, i, "nodes",
-                             "bar %d has zero length: nodes %d and %d are at the same place",
-                             i + 1, b->nodes[0], b->nodes[1]);
+                             "bar %d has zero length: nodes %d and %d are at the same place", i + 1,
+                             b->nodes[0], b->nodes[1]);
   }
   /* duplicated bars: sort the bars by their (smaller, larger) node pair */
   {
@@ -385,8 +383,8 @@ static tsg_status validate_items(tsg_model *m) {
       if (ord[p].lo == ord[p - 1].lo && ord[p].hi == ord[p - 1].hi) {
         int i = ord[p].bar, j = ord[p - 1].bar; /* j < i: sorted by index within a pair */
         st = tsgi_model_fail(m, TSG_ITEM_BAR, i, "nodes",
-                             "bar %d duplicates bar %d (both join nodes %d and %d)", i + 1,
-                             j + 1, m->bars[i].nodes[0], m->bars[i].nodes[1]);
+                             "bar %d duplicates bar %d (both join nodes %d and %d)", i + 1, j + 1,
+                             m->bars[i].nodes[0], m->bars[i].nodes[1]);
         break;
       }
     free(ord);
@@ -396,7 +394,8 @@ static tsg_status validate_items(tsg_model *m) {
   {
     char *on = calloc((size_t)m->n_nodes + 1, 1);
     if (!on) return TSG_ERR_NOMEM;
-    for (int i = 0; i < m->n_bars; i++) on[m->bars[i].nodes[0]] = on[m->bars[i].nodes[1]] = 1;
+    for (int i = 0; i < m->n_bars; i++)
+      on[m->bars[i].nodes[0]] = on[m->bars[i].nodes[1]] = 1;
     int bad = 0;
     for (int i = 1; i <= m->n_nodes; i++)
       if (!on[i]) {
@@ -413,12 +412,12 @@ static tsg_status validate_items(tsg_model *m) {
     for (int e = 0; e < 2; e++)
       if ((st = check_node_ref(m, TSG_ITEM_STRING, i, "string", s->nodes[e]))) return st;
     if (s->nodes[0] == s->nodes[1])
-      return tsgi_model_fail(m, TSG_ITEM_STRING, i, "nodes",
-                             "string %d joins node %d to itself", i + 1, s->nodes[0]);
+      return tsgi_model_fail(m, TSG_ITEM_STRING, i, "nodes", "string %d joins node %d to itself",
+                             i + 1, s->nodes[0]);
     if (!isfinite(s->stiffness) || s->stiffness <= 0)
       return tsgi_model_fail(m, TSG_ITEM_STRING, i, "stiffness",
-                             "string %d: stiffness must be a positive number of N/m, got %g",
-                             i + 1, s->stiffness);
+                             "string %d: stiffness must be a positive number of N/m, got %g", i + 1,
+                             s->stiffness);
     if (!isfinite(s->damping) || s->damping < 0)
       return tsgi_model_fail(m, TSG_ITEM_STRING, i, "damping",
                              "string %d: damping must be >= 0 N*s/m, got %g", i + 1, s->damping);
@@ -449,8 +448,7 @@ static tsg_status validate_items(tsg_model *m) {
   for (int i = 0; i < m->n_cons; i++) {
     const tsg_constraint_def *c = &m->cons[i];
     if (c->kind != TSG_FIX && c->kind != TSG_PIN)
-      return tsgi_model_fail(m, TSG_ITEM_CONSTRAINT, i, "", "constraint %d: unknown kind",
-                             i + 1);
+      return tsgi_model_fail(m, TSG_ITEM_CONSTRAINT, i, "", "constraint %d: unknown kind", i + 1);
     int nn = c->kind == TSG_PIN ? 2 : 1;
     for (int e = 0; e < nn; e++)
       if ((st = check_node_ref(m, TSG_ITEM_CONSTRAINT, i, "constraint", c->nodes[e]))) return st;
@@ -485,7 +483,7 @@ static tsg_status validate_items(tsg_model *m) {
                   m, TSG_ITEM_CONSTRAINT, i, "at",
                   "constraint %d fixes node %d at %c = %g m, but the node starts at %g m "
                   "(contradictory constraint)",
-                  i + 1, c->nodes[0], "xyz"[k], c->at[k], x[k]);
+                  i + 1, c->nodes[0], "xyz"[k], c -> at[k], x[k]);
       }
     }
   }
@@ -513,14 +511,15 @@ static tsg_status validate_items(tsg_model *m) {
       double v;
       const char *name;
       int strict;
-    } chk[] = {{f->density, "density", 1},          {f->viscosity, "viscosity", 0},
-               {f->c_tangential, "tangential", 0},  {f->c_pressure, "pressure", 0},
+    } chk[] = {{f->density, "density", 1},
+               {f->viscosity, "viscosity", 0},
+               {f->c_tangential, "tangential", 0},
+               {f->c_pressure, "pressure", 0},
                {f->c_added_mass, "added_mass", 0}};
     for (size_t k = 0; k < sizeof chk / sizeof chk[0]; k++)
       if (!isfinite(chk[k].v) || chk[k].v < 0 || (chk[k].strict && chk[k].v == 0))
-        return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, chk[k].name,
-                               "fluid: %s must be %s, got %g", chk[k].name,
-                               chk[k].strict ? "> 0" : ">= 0", chk[k].v);
+        return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, chk[k].name, "fluid: %s must be %s, got %g",
+                               chk[k].name, chk[k].strict ? "> 0" : ">= 0", chk[k].v);
     if (!isfinite(f->c_coupling))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "coupling", "fluid: coupling is not finite");
     if (!finite3(f->velocity))
@@ -528,9 +527,8 @@ static tsg_status validate_items(tsg_model *m) {
     if (f->flow == TSG_FLOW_SHEAR && !(f->shear_height > 0 && isfinite(f->shear_z0)))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "shear",
                              "fluid: a shear profile needs height > 0");
-    if (f->flow == TSG_FLOW_WAVE &&
-        !(f->wave_period > 0 && isfinite(f->wave_height) && f->wave_height >= 0 &&
-          isfinite(f->wave_depth_z0)))
+    if (f->flow == TSG_FLOW_WAVE && !(f->wave_period > 0 && isfinite(f->wave_height) &&
+                                      f->wave_height >= 0 && isfinite(f->wave_depth_z0)))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "wave",
                              "fluid: a wave needs period > 0 and height >= 0");
   }
@@ -558,11 +556,11 @@ static tsg_status validate_items(tsg_model *m) {
       return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "max_drift",
                              "simulation: max_drift must be > 0 m, got %g", o->max_drift);
     if ((int)o->method < TSG_METHOD_DP45 || (int)o->method > TSG_METHOD_BDF)
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "method",
-                             "simulation: unknown method %d", (int)o->method);
+      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "method", "simulation: unknown method %d",
+                             (int)o->method);
     if ((int)o->solver < TSG_SOLVER_AUTO || (int)o->solver > TSG_SOLVER_SPARSE)
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "solver",
-                             "simulation: unknown solver %d", (int)o->solver);
+      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "solver", "simulation: unknown solver %d",
+                             (int)o->solver);
   }
   return TSG_OK;
 }
@@ -612,7 +610,8 @@ static tsg_status build_derived(tsg_model *m) {
       m->mA[i] = m->fluid.c_added_mass * m->fluid.density * TSG_PI * r * r * m->L[i]; /* eq. 36 */
     }
   }
-  for (int f = 0; f < NF; f++) m->fnode_start[f + 1] += m->fnode_start[f];
+  for (int f = 0; f < NF; f++)
+    m->fnode_start[f + 1] += m->fnode_start[f];
   {
     int *fill = calloc((size_t)NF, sizeof(int));
     if (!fill) return TSG_ERR_NOMEM;
@@ -632,7 +631,8 @@ static tsg_status build_derived(tsg_model *m) {
     }
     double rate = dot / m->L[i];
     double vs = 0;
-    for (int k = 0; k < 6; k++) vs = fmax(vs, fabs(m->v0[6 * i + k]));
+    for (int k = 0; k < 6; k++)
+      vs = fmax(vs, fabs(m->v0[6 * i + k]));
     if (fabs(rate) > 1e-9 * fmax(vs, 1.0))
       return tsgi_model_fail(m, TSG_ITEM_VELOCITY, m->bars[i].nodes[1] - 1, "",
                              "initial velocities of nodes %d and %d change the length of bar %d "
@@ -650,7 +650,8 @@ static tsg_status build_derived(tsg_model *m) {
   if (!m->s_node || !m->s_k || !m->s_mu || !m->s_l0 || !m->s_strain_limit) return TSG_ERR_NOMEM;
   for (int i = 0; i < m->ns; i++) {
     const tsg_string_def *s = &m->strings[i];
-    for (int e = 0; e < 2; e++) m->s_node[2 * i + e] = m->fnode_ends[m->fnode_start[s->nodes[e] - 1]];
+    for (int e = 0; e < 2; e++)
+      m->s_node[2 * i + e] = m->fnode_ends[m->fnode_start[s->nodes[e] - 1]];
     double l = dist3(m->node_xyz + 3 * (s->nodes[0] - 1), m->node_xyz + 3 * (s->nodes[1] - 1));
     m->s_k[i] = s->stiffness;
     m->s_mu[i] = s->damping;
@@ -663,7 +664,8 @@ static tsg_status build_derived(tsg_model *m) {
      the bar ends of their file node */
   for (int i = 0; i < nb; i++)
     for (int e = 0; e < 2; e++)
-      for (int k = 0; k < 3; k++) m->w[6 * i + 3 * e + k] += 0.5 * m->mb[i] * m->gravity[k];
+      for (int k = 0; k < 3; k++)
+        m->w[6 * i + 3 * e + k] += 0.5 * m->mb[i] * m->gravity[k];
   for (int l = 0; l < m->n_loads; l++) {
     int f = m->load_node[l] - 1, s0 = m->fnode_start[f], s1 = m->fnode_start[f + 1];
     for (int p = s0; p < s1; p++)
@@ -681,7 +683,8 @@ static tsg_status build_derived(tsg_model *m) {
     free(fixed_by);
     return TSG_ERR_NOMEM;
   }
-  for (int c = 0; c < nc; c++) parent[c] = c, fixed_by[c] = -2;
+  for (int c = 0; c < nc; c++)
+    parent[c] = c, fixed_by[c] = -2;
   m->np = 0;
   m->nfric = 0;
   tsg_status st = TSG_OK;
@@ -726,8 +729,7 @@ static tsg_status build_derived(tsg_model *m) {
         if (fixed_by[rb] != -2) fixed_by[ra] = fixed_by[rb];
         m->prow[m->np++] = (tsg_prow){3 * a + k, 3 * b + k, 0.0, i};
       }
-      if (c->friction > 0)
-        m->fric[m->nfric++] = (tsg_friction){a / 2, b / 2, c->friction};
+      if (c->friction > 0) m->fric[m->nfric++] = (tsg_friction){a / 2, b / 2, c->friction};
     } else {
       unsigned ax = c->axes ? c->axes : TSG_AXES_ALL;
       for (int k = 0; k < 3 && !st; k++) {
@@ -737,7 +739,7 @@ static tsg_status build_derived(tsg_model *m) {
           st = tsgi_model_fail(m, TSG_ITEM_CONSTRAINT, i, "fix",
                                "constraint %d fixes the %c coordinate of node %d, which "
                                "constraint %d already fixes (redundant constraint)",
-                               i + 1, "xyz"[k], c->nodes[0], fixed_by[r] + 1);
+                               i + 1, "xyz"[k], c -> nodes[0], fixed_by[r] + 1);
           break;
         }
         fixed_by[r] = i;
@@ -771,12 +773,13 @@ static tsg_status build_derived(tsg_model *m) {
     m->class_coords = malloc(sizeof(int) * (size_t)nc);
     m->class_w = malloc(sizeof(double) * (size_t)nc + 1);
     int *root_class = malloc(sizeof(int) * (size_t)nc);
-    if (!m->coord_class || !m->coord_fixed || !m->class_start || !m->class_coords ||
-        !m->class_w || !root_class) {
+    if (!m->coord_class || !m->coord_fixed || !m->class_start || !m->class_coords || !m->class_w ||
+        !root_class) {
       free(root_class);
       st = TSG_ERR_NOMEM;
     } else {
-      for (int c = 0; c < nc; c++) root_class[c] = -1;
+      for (int c = 0; c < nc; c++)
+        root_class[c] = -1;
       int nr = 0;
       for (int c = 0; c < nc; c++) {
         int r = uf_find(parent, c);
@@ -790,9 +793,11 @@ static tsg_status build_derived(tsg_model *m) {
         m->class_start[root_class[r] + 1]++;
       }
       m->nr = nr;
-      for (int q = 0; q < nr; q++) m->class_start[q + 1] += m->class_start[q];
+      for (int q = 0; q < nr; q++)
+        m->class_start[q + 1] += m->class_start[q];
       int *fill = calloc((size_t)nr + 1, sizeof(int));
-      if (!fill) st = TSG_ERR_NOMEM;
+      if (!fill)
+        st = TSG_ERR_NOMEM;
       else {
         for (int c = 0; c < nc; c++) {
           int q = m->coord_class[c];

@@ -72,22 +72,22 @@ struct tsg_model {
   int *fnode_start;   /* n_nodes+1: CSR of bar-end nodes per file node */
   int *fnode_ends;    /* 2 nb */
   int ns;
-  int *s_node;        /* 2 ns: bar-end nodes of each string */
+  int *s_node; /* 2 ns: bar-end nodes of each string */
   double *s_k, *s_mu, *s_l0, *s_strain_limit;
-  double *w;          /* 6 nb: constant external forces (gravity + loads) at bar ends */
+  double *w; /* 6 nb: constant external forces (gravity + loads) at bar ends */
   /* constraints */
-  int np;             /* rows of P */
+  int np; /* rows of P */
   tsg_prow *prow;
-  int nr;             /* reduced coordinates (columns of P⊥) */
-  int *coord_class;   /* ncoord: reduced index, or −1 when fixed */
-  double *coord_fixed;/* ncoord: value of fixed coordinates (0 otherwise) = P†d */
-  double *class_w;    /* nr: 1/√k */
-  int *class_start;   /* nr+1: CSR of coordinates per class */
+  int nr;              /* reduced coordinates (columns of P⊥) */
+  int *coord_class;    /* ncoord: reduced index, or −1 when fixed */
+  double *coord_fixed; /* ncoord: value of fixed coordinates (0 otherwise) = P†d */
+  double *class_w;     /* nr: 1/√k */
+  int *class_start;    /* nr+1: CSR of coordinates per class */
   int *class_coords;
   int nfric;
   tsg_friction *fric;
-  double *n0;         /* ncoord: initial bar-end coordinates */
-  double *v0;         /* ncoord: initial bar-end velocities */
+  double *n0; /* ncoord: initial bar-end coordinates */
+  double *v0; /* ncoord: initial bar-end velocities */
 };
 
 /* Set the model's error (printf-like). Returns TSG_ERR_INPUT. */

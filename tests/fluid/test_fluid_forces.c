@@ -51,7 +51,8 @@ static void test_drag_and_taylor(void) {
   double zero[3] = {0, 0, 0}, fR2[3], tau2[3];
   bar_along_x(&s, L, d, mA, zero, w);
   tsgi_fluid_bar(&f2, g, 0.0, &s.in, fR2, tau2);
-  for (int k = 0; k < 3; k++) CHECK_NEAR(fR2[k], fR[k], 1e-13);
+  for (int k = 0; k < 3; k++)
+    CHECK_NEAR(fR2[k], fR[k], 1e-13);
   /* no normal velocity: the paper's Taylor friction vanishes with ‖vn‖ */
   double axial[3] = {1.5, 0, 0};
   bar_along_x(&s, L, d, mA, axial, w);

@@ -8,8 +8,7 @@
 static tsg_model *load_prism(void) {
   tsg_model *m = NULL;
   char err[512];
-  CHECK_OK(tsg_model_load(TSG_SOURCE_DIR "/tests/cli/data/prism_water.yaml", &m, err,
-                          sizeof err));
+  CHECK_OK(tsg_model_load(TSG_SOURCE_DIR "/tests/cli/data/prism_water.yaml", &m, err, sizeof err));
   return m;
 }
 
@@ -33,7 +32,8 @@ static int breathe(double t, const double *xyz, const double *vel, double *l0, v
 }
 
 static void run_to(tsg_sim *s, double t_end, double *xyz) {
-  for (int k = 1; k <= 50; k++) CHECK_OK(tsg_sim_advance(s, t_end * k / 50.0));
+  for (int k = 1; k <= 50; k++)
+    CHECK_OK(tsg_sim_advance(s, t_end * k / 50.0));
   tsg_sim_get_state(s, xyz, NULL);
 }
 
@@ -113,7 +113,8 @@ static void step_change(void) {
   CHECK_OK(tsg_sim_create(m, NULL, &s, NULL, 0));
   CHECK_OK(tsg_sim_advance(s, 0.1));
   memcpy(l1, l0, sizeof l0);
-  for (int k = 6; k < 9; k++) l1[k] = l0[k] * (1.0 - 15.0 / 2000.0) / (1.0 - 8.660254037844387 / 2000.0);
+  for (int k = 6; k < 9; k++)
+    l1[k] = l0[k] * (1.0 - 15.0 / 2000.0) / (1.0 - 8.660254037844387 / 2000.0);
   CHECK_OK(tsg_sim_set_rest_lengths(s, l1));
   tsg_sim_get_rest_lengths(s, got);
   CHECK(memcmp(got, l1, sizeof l1) == 0);

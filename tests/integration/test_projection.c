@@ -6,8 +6,8 @@
 static double landing_drift(int project, double rtol, long *steps) {
   tsg_model *m = NULL;
   char err[512];
-  CHECK_OK(tsg_model_load(TSG_SOURCE_DIR "/tests/cli/data/prism_landing.yaml", &m, err,
-                          sizeof err));
+  CHECK_OK(
+      tsg_model_load(TSG_SOURCE_DIR "/tests/cli/data/prism_landing.yaml", &m, err, sizeof err));
   if (!m) return INFINITY;
   tsg_sim_options o;
   tsg_model_sim_options(m, &o);
@@ -16,7 +16,8 @@ static double landing_drift(int project, double rtol, long *steps) {
   o.project = project;
   tsg_sim *s = NULL;
   CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
-  for (int k = 1; k <= 250 && s; k++) CHECK_OK(tsg_sim_advance(s, 0.01 * k));
+  for (int k = 1; k <= 250 && s; k++)
+    CHECK_OK(tsg_sim_advance(s, 0.01 * k));
   tsg_stats st = {0};
   if (s) tsg_sim_get_stats(s, &st);
   *steps = st.steps;
@@ -32,8 +33,8 @@ static void projection_reduces_drift(void) {
   MEASURE("landing 2.5 s rtol 1e-6: bar drift without projection (m)", free_drift);
   MEASURE("landing 2.5 s rtol 1e-6: bar drift with projection (m)", proj_drift);
   MEASURE("steps without / with", (double)n0 / (double)n1);
-  CHECK(free_drift > 1e-7);        /* the drift is real at this tolerance */
-  CHECK(proj_drift < 1e-8);        /* and projection removes it */
+  CHECK(free_drift > 1e-7); /* the drift is real at this tolerance */
+  CHECK(proj_drift < 1e-8); /* and projection removes it */
   CHECK(proj_drift < 0.01 * free_drift);
 }
 
