@@ -860,8 +860,20 @@ static int load_ground(loader *L, const ynode *v) {
 }
 
 static const char *const fluid_names[] = {"density",  "viscosity", "velocity", "coefficients",
-                                          "buoyancy", "flow",      "shear",    "wave"};
-enum { F_DENSITY, F_VISCOSITY, F_VELOCITY, F_COEF, F_BUOYANCY, F_FLOW, F_SHEAR, F_WAVE, F_COUNT };
+                                          "buoyancy", "flow",      "shear",    "wave",
+                                          "strip"};
+enum {
+  F_DENSITY,
+  F_VISCOSITY,
+  F_VELOCITY,
+  F_COEF,
+  F_BUOYANCY,
+  F_FLOW,
+  F_SHEAR,
+  F_WAVE,
+  F_STRIP,
+  F_COUNT
+};
 static const char *const coef_names[] = {"tangential", "pressure", "added_mass", "coupling"};
 static const char *const flow_names[] = {"uniform", "shear", "wave"};
 static const char *const shear_names[] = {"z0", "height"};
@@ -880,6 +892,7 @@ static int load_fluid(loader *L, const ynode *v) {
       (f[F_VISCOSITY] && get_num(L, f[F_VISCOSITY], "viscosity", &d.viscosity)) ||
       (f[F_VELOCITY] && get_vec3(L, f[F_VELOCITY], "velocity", d.velocity)) ||
       (f[F_BUOYANCY] && get_bool(L, f[F_BUOYANCY], "buoyancy", &d.buoyancy)) ||
+      (f[F_STRIP] && get_bool(L, f[F_STRIP], "strip", &d.strip)) ||
       (f[F_FLOW] && get_enum(L, f[F_FLOW], "flow", flow_names, 3, &flow)))
     return 1;
   d.flow = (tsg_flow_kind)flow;

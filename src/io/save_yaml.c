@@ -127,6 +127,7 @@ static void write_fluid(FILE *f, const tsg_fluid_def *fl) {
           num(a, fl->c_tangential), num(b, fl->c_pressure), num(c, fl->c_added_mass),
           num(d, fl->c_coupling));
   fprintf(f, ", buoyancy: %s", fl->buoyancy ? "true" : "false");
+  if (fl->strip) fputs(", strip: true", f);
   if (fl->flow == TSG_FLOW_SHEAR)
     fprintf(f, ", flow: shear, shear: {z0: %s, height: %s}", num(a, fl->shear_z0),
             num(b, fl->shear_height));
