@@ -859,9 +859,9 @@ static int load_ground(loader *L, const ynode *v) {
   return st ? builder_fail(L, st, v) : 0;
 }
 
-static const char *const fluid_names[] = {"density",  "viscosity", "velocity", "coefficients",
-                                          "buoyancy", "flow",      "shear",    "wave",
-                                          "strip"};
+static const char *const fluid_names[] = {"density",      "viscosity", "velocity",
+                                          "coefficients", "buoyancy",  "flow",
+                                          "shear",        "wave",      "strip"};
 enum {
   F_DENSITY,
   F_VISCOSITY,
@@ -1225,17 +1225,17 @@ typedef struct {
 } frame;
 
 /* Build the tree from libfyaml events. */
-/* The text of a one-line single-quoted scalar, unescaped ('' → ') from the source
- * buffer into the arena. libfyaml 0.7.12 leaks memory when it unescapes such a scalar
- * itself (a fuzz finding, tests/bad-input/bar-mass-quoted-escapes.yaml). NULL when the
- * scalar spans lines (folding applies: libfyaml's own text is used then). */
+/* The text of a single-quoted scalar, from the source buffer into the arena: '' is one
+ * quote, and line breaks fold as YAML 1.2 says (trailing and leading white space of the
+ * lines dropped, one break is a space, n breaks are n − 1 newlines). libfyaml 0.7.12
+ * leaks memory and mangles the text when it unescapes such a scalar itself (fuzz
+ * finding L1, tests/bad-input/bar-mass-quoted-escapes*.yaml). NULL if the marks do not
+ * frame a quoted scalar (libfyaml's own text is used then). */
 static const char *single_quoted_text(loader *L, struct fy_token *tok, const char *buf, size_t len,
                                       size_t *tl) {
   const struct fy_mark *a = fy_token_start_mark(tok), *b = fy_token_end_mark(tok);
   if (!a || !b || b->input_pos > len || a->input_pos >= b->input_pos) return NULL;
-  /* libfyaml's start mark is after the opening quote for 0.7.12, at it for others:
-     find the opening quote at or just before the mark, and the closing one before the
-     end mark */
+  /* libfyaml's start mark is after the opening quote for 0.7.12, at it for others */
   size_t s = a->input_pos, e = b->input_pos;
   if (!(s > 0 && buf[s - 1] == '\'')) {
     if (buf[s] != '\'') return NULL;
@@ -1245,13 +1245,29 @@ static const char *single_quoted_text(loader *L, struct fy_token *tok, const cha
     e--;
   else
     return NULL;
-  if (s > e || memchr(buf + s, '\n', e - s) || memchr(buf + s, '\r', e - s)) return NULL;
   char *out = arena_alloc(L, e - s + 1);
   if (!out) return NULL;
   size_t k = 0;
   for (size_t i = s; i < e; i++) {
-    out[k++] = buf[i];
-    if (buf[i] == '\'' && i + 1 < e && buf[i + 1] == '\'') i++;
+    char c = buf[i];
+    if (c == '\r' || c == '\n') {
+      while (k > 0 && (out[k - 1] == ' ' || out[k - 1] == '\t'))
+        k--;
+      int breaks = 0;
+      while (i < e && (buf[i] == '\r' || buf[i] == '\n' || buf[i] == ' ' || buf[i] == '\t')) {
+        if (buf[i] == '\n') breaks++;
+        i++;
+      }
+      if (breaks == 1)
+        out[k++] = ' ';
+      else
+        for (int j = 1; j < breaks; j++)
+          out[k++] = '\n';
+      i--; /* the loop's i++ */
+      continue;
+    }
+    out[k++] = c;
+    if (c == '\'' && i + 1 < e && buf[i + 1] == '\'') i++;
   }
   out[k] = 0;
   *tl = k;
