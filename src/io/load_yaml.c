@@ -1229,22 +1229,28 @@ typedef struct {
  * quote, and line breaks fold as YAML 1.2 says (trailing and leading white space of the
  * lines dropped, one break is a space, n breaks are n − 1 newlines). libfyaml 0.7.12
  * leaks memory and mangles the text when it unescapes such a scalar itself (fuzz
- * finding L1, tests/bad-input/bar-mass-quoted-escapes*.yaml). NULL if the marks do not
- * frame a quoted scalar (libfyaml's own text is used then). */
+ * finding L1, tests/bad-input/bar-mass-quoted-escapes*.yaml). NULL if the start mark is
+ * not at a quote (libfyaml's own text is used then). */
 static const char *single_quoted_text(loader *L, struct fy_token *tok, const char *buf, size_t len,
                                       size_t *tl) {
-  const struct fy_mark *a = fy_token_start_mark(tok), *b = fy_token_end_mark(tok);
-  if (!a || !b || b->input_pos > len || a->input_pos >= b->input_pos) return NULL;
-  /* libfyaml's start mark is after the opening quote for 0.7.12, at it for others */
-  size_t s = a->input_pos, e = b->input_pos;
+  const struct fy_mark *a = fy_token_start_mark(tok);
+  if (!a || a->input_pos >= len) return NULL;
+  /* libfyaml's start mark is after the opening quote for 0.7.12, at it for others; its
+     end mark is unreliable after many escapes: the closing quote is found here, the
+     first ' that is not doubled */
+  size_t s = a->input_pos, e;
   if (!(s > 0 && buf[s - 1] == '\'')) {
     if (buf[s] != '\'') return NULL;
     s++;
   }
-  if (e > s && buf[e - 1] == '\'')
-    e--;
-  else
-    return NULL;
+  for (e = s; e < len; e++)
+    if (buf[e] == '\'') {
+      if (e + 1 < len && buf[e + 1] == '\'')
+        e++;
+      else
+        break;
+    }
+  if (e >= len) return NULL;
   char *out = arena_alloc(L, e - s + 1);
   if (!out) return NULL;
   size_t k = 0;

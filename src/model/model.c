@@ -364,6 +364,11 @@ static tsg_status validate_items(tsg_model *m) {
                              "bar %d: diameter must be a positive number of m, got %g", i + 1,
                              b->diameter);
     double l = dist3(m->node_xyz + 3 * (b->nodes[0] - 1), m->node_xyz + 3 * (b->nodes[1] - 1));
+    if (!isfinite(l))
+      return tsgi_model_fail(m, TSG_ITEM_BAR, i, "nodes",
+                             "bar %d: the distance between nodes %d and %d is not a finite "
+                             "number (coordinates too large)",
+                             i + 1, b->nodes[0], b->nodes[1]);
     if (!(l > 1e-9 * scale))
       return tsgi_model_fail(m, TSG_ITEM_BAR, i, "nodes",
                              "bar %d has zero length: nodes %d and %d are at the same place", i + 1,
@@ -425,6 +430,11 @@ static tsg_status validate_items(tsg_model *m) {
       return tsgi_model_fail(m, TSG_ITEM_STRING, i, "strain_limit",
                              "string %d: strain_limit is not finite", i + 1);
     double l = dist3(m->node_xyz + 3 * (s->nodes[0] - 1), m->node_xyz + 3 * (s->nodes[1] - 1));
+    if (!isfinite(l))
+      return tsgi_model_fail(m, TSG_ITEM_STRING, i, "nodes",
+                             "string %d: the distance between nodes %d and %d is not a finite "
+                             "number (coordinates too large)",
+                             i + 1, s->nodes[0], s->nodes[1]);
     const char *field = s->rest_kind == TSG_REST_LENGTH     ? "rest_length"
                         : s->rest_kind == TSG_FORCE_DENSITY ? "force_density"
                                                             : "prestrain";
@@ -444,6 +454,10 @@ static tsg_status validate_items(tsg_model *m) {
       return tsgi_model_fail(m, TSG_ITEM_STRING, i, field,
                              "string %d: %s %g gives a rest length <= 0 (%g m)", i + 1, field,
                              s->rest_value, l0);
+    if (!isfinite(l0))
+      return tsgi_model_fail(m, TSG_ITEM_STRING, i, field,
+                             "string %d: %s %g gives a rest length that is not finite (%g m)",
+                             i + 1, field, s->rest_value, l0);
   }
   for (int i = 0; i < m->n_cons; i++) {
     const tsg_constraint_def *c = &m->cons[i];
