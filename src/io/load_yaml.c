@@ -1280,7 +1280,52 @@ static const char *single_quoted_text(loader *L, struct fy_token *tok, const cha
   return out;
 }
 
+/* Flow collections nested so deep that libfyaml's scanner would allocate for every
+ * level before the parser's depth check (a 4 MiB line of '[' needs gigabytes) are found
+ * here first, by a scan that skips quoted scalars and comments. It reports the same
+ * error as the parser, at the opening bracket one level past the limit; it only stops
+ * inputs far deeper than the limit, which the parser catches otherwise. */
+#define PRESCAN_MAX_DEPTH 1000
+static int prescan_flow_depth(loader *L, const char *buf, size_t len) {
+  int depth = 0, line = 1, col = 1, at_line = 0, at_col = 0;
+  for (size_t i = 0; i < len; i++, col++) {
+    char c = buf[i];
+    if (c == '\n') {
+      line++;
+      col = 0;
+    } else if (c == '#' &&
+               (i == 0 || buf[i - 1] == ' ' || buf[i - 1] == '\t' || buf[i - 1] == '\n')) {
+      while (i + 1 < len && buf[i + 1] != '\n')
+        i++, col++;
+    } else if ((c == '\'' || c == '"') && (i == 0 || strchr(" \t\n[{,:-?", buf[i - 1]) != NULL)) {
+      /* a quoted scalar starts at a token boundary; an apostrophe inside a word does not */
+      for (i++, col++; i < len; i++, col++) {
+        if (buf[i] == '\n') line++, col = 0;
+        if (c == '"' && buf[i] == '\\')
+          i++, col++;
+        else if (buf[i] == c) {
+          if (c == '\'' && i + 1 < len && buf[i + 1] == '\'')
+            i++, col++;
+          else
+            break;
+        }
+      }
+    } else if (c == '[' || c == '{') {
+      if (++depth == LOAD_MAX_DEPTH + 1) at_line = line, at_col = col;
+      if (depth > PRESCAN_MAX_DEPTH) {
+        fail_pos(L, TSG_ERR_INPUT, at_line, at_col, "nesting deeper than %d levels",
+                 LOAD_MAX_DEPTH);
+        return 1;
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      depth--;
+    }
+  }
+  return 0;
+}
+
 static int parse_tree(loader *L, const char *buf, size_t len, int json) {
+  if (prescan_flow_depth(L, buf, len)) return 1;
   struct fy_diag_cfg dc;
   fy_diag_cfg_default(&dc);
   dc.fp = NULL; /* never stderr: messages go to diag_output, errors are collected */
