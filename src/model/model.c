@@ -538,13 +538,15 @@ static tsg_status validate_items(tsg_model *m) {
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "coupling", "fluid: coupling is not finite");
     if (!finite3(f->velocity))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "velocity", "fluid: velocity is not finite");
-    if (f->flow == TSG_FLOW_SHEAR && !(f->shear_height > 0 && isfinite(f->shear_z0)))
+    if (f->flow == TSG_FLOW_SHEAR &&
+        !(f->shear_height > 0 && isfinite(f->shear_height) && isfinite(f->shear_z0)))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "shear",
-                             "fluid: a shear profile needs height > 0");
-    if (f->flow == TSG_FLOW_WAVE && !(f->wave_period > 0 && isfinite(f->wave_height) &&
-                                      f->wave_height >= 0 && isfinite(f->wave_depth_z0)))
+                             "fluid: a shear profile needs a finite z0 and a finite height > 0");
+    if (f->flow == TSG_FLOW_WAVE &&
+        !(f->wave_period > 0 && isfinite(f->wave_period) && isfinite(f->wave_height) &&
+          f->wave_height >= 0 && isfinite(f->wave_depth_z0)))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "wave",
-                             "fluid: a wave needs period > 0 and height >= 0");
+                             "fluid: a wave needs a finite period > 0 and a finite height >= 0");
   }
   {
     const tsg_sim_options *o = &m->sim;
