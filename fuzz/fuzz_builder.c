@@ -427,6 +427,7 @@ static void op_sim(state *S, reader *r) {
       if (st) fuzz_check_message(tsg_sim_error(s));
       if (t < before) FUZZ_ASSERT(st != TSG_OK);
       if (!st) FUZZ_ASSERT(tsg_sim_time(s) == t);
+      if (!st) fuzz_check_finite_state(s, &info);
       break;
     }
     case 1:

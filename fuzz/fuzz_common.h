@@ -11,6 +11,7 @@
 
 #include "tsgflow.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -128,6 +129,18 @@ static inline void fuzz_query_sim(tsg_sim *s, const tsg_model_info *info) {
   free(ten);
 }
 
+/* A simulation that advanced without error has a finite state (finding S4: the
+   interpolated output was not checked; seen with the infinite bars of B2). */
+static inline void fuzz_check_finite_state(const tsg_sim *s, const tsg_model_info *info) {
+  size_t nn = 3 * (size_t)info->nodes;
+  double *xyz = calloc(nn + 1, sizeof(double)), *vel = calloc(nn + 1, sizeof(double));
+  if (xyz && vel && !tsg_sim_get_state(s, xyz, vel))
+    for (size_t k = 0; k < nn; k++)
+      FUZZ_ASSERT(isfinite(xyz[k]) && isfinite(vel[k]));
+  free(xyz);
+  free(vel);
+}
+
 /* Create a simulation of finalised @p m with @p o (bounded here), advance it in two
    steps, query it, checkpoint it and restore the checkpoint into a second one. */
 static inline void fuzz_simulate(const tsg_model *m, tsg_sim_options o) {
@@ -147,6 +160,7 @@ static inline void fuzz_simulate(const tsg_model *m, tsg_sim_options o) {
   fuzz_query_sim(s, &info);
   st = FUZZ_STATUS(tsg_sim_advance(s, 0.5 * o.t_end));
   if (!st) st = FUZZ_STATUS(tsg_sim_advance(s, o.t_end));
+  if (!st) fuzz_check_finite_state(s, &info);
   if (st) fuzz_check_message(tsg_sim_error(s));
   fuzz_query_sim(s, &info);
   FUZZ_ASSERT(FUZZ_STATUS(tsg_sim_advance(s, -1.0)) != TSG_OK); /* backwards */

@@ -46,7 +46,14 @@ seeds = {
 }
 # S1, max_steps does not bound tsg_sim_advance(): BDF after a state change ran for
 # minutes (bounded in the harness by a step floor, fuzz_common.h)
-raw = {"regress-s1-max-steps": "2d00a80b0c0e0164030101065d0800000000000000c8000f"}
+# B2/S4, a bar of infinite length between finite nodes (-DBL_MAX, 0, -1) and the origin:
+# finalised, simulated "ok" to a non-finite state whose checkpoint does not restore
+raw = {"regress-s1-max-steps": "2d00a80b0c0e0164030101065d0800000000000000c8000f",
+       "regress-b2-infinite-bar": "003000030202030c0000",
+       # B3, a string of stiffness 1e-300 and force density -DBL_MAX: rest length +Inf
+       "regress-b3-infinite-rest-length": "2d0d3af3fa0d0d0d0d301b6c",
+       # B4, a fluid with an infinite shear height: finalised, saved, refused by the loader
+       "regress-b4-shear-height-inf": "0d0203092b0a00005b535bff09"}
 
 out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus", "builder")
 os.makedirs(out, exist_ok=True)

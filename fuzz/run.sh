@@ -33,7 +33,11 @@ cmake -S . -B "$build" -DCMAKE_C_COMPILER="$cc" -DTSG_BUILD_FUZZ=ON -DTSG_BUILD_
   exit 2
 }
 # shellcheck disable=SC2086
-cmake --build "$build" -j 2 --target $targets || { echo "fuzz: build failed" >&2; exit 2; }
+cmake --build "$build" -j 2 --target $targets >"$build/build.log" 2>&1 || {
+  tail -n 40 "$build/build.log" >&2
+  echo "fuzz: build failed (log $build/build.log)" >&2
+  exit 2
+}
 
 # one thread per fuzzer; leaks are errors (no suppressions); UB aborts with a stack.
 # Leaks inside libfyaml (no frame pointers) show only their first frame; to see whole
@@ -109,7 +113,11 @@ if [ "${FUZZ_VALGRIND:-0}" = 1 ]; then
   replays=""
   for t in $targets; do replays="$replays ${t}_replay"; done
   # shellcheck disable=SC2086
-  cmake --build "$build" -j 2 --target $replays || { echo "fuzz: replay build failed" >&2; exit 2; }
+  cmake --build "$build" -j 2 --target $replays >>"$build/build.log" 2>&1 || {
+    tail -n 40 "$build/build.log" >&2
+    echo "fuzz: replay build failed (log $build/build.log)" >&2
+    exit 2
+  }
   for t in $targets; do
     log=$build/${t}_valgrind.log
     valgrind -q --error-exitcode=1 --track-origins=yes --num-callers=30 --leak-check=full \

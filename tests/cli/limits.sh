@@ -101,8 +101,9 @@ fi
 if [ -c /dev/full ]; then
   mkdir disk-full && ln -s /dev/full disk-full/trajectory.csv
   "$bin" run "$pendulum" -o disk-full --quiet > disk-full.out 2> disk-full.err; rc=$?
-  ok test $rc -ne 0
-  ok grep -q "disk-full/trajectory.csv.*No space left on device" disk-full.err
+  ok test $rc -eq 2
+  ok grep -q "^disk-full/trajectory.csv: error: cannot write: No space left on device" disk-full.err
+  ok grep -q '"status": "failed"' disk-full/summary.json
 fi
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
