@@ -1288,16 +1288,48 @@ static const char *single_quoted_text(loader *L, struct fy_token *tok, const cha
 #define PRESCAN_MAX_DEPTH 1000
 static int prescan_flow_depth(loader *L, const char *buf, size_t len) {
   int depth = 0, line = 1, col = 1, at_line = 0, at_col = 0;
+  int indent = 0, line_start = 1; /* indentation of this line; only spaces so far */
+  int block_indent = -1;          /* inside a block scalar's body: its key's indent */
+  char last = '\n';               /* last significant character of the line */
+  int prev_opener = 0;            /* the character just before was a counted bracket */
   for (size_t i = 0; i < len; i++, col++) {
     char c = buf[i];
     if (c == '\n') {
       line++;
       col = 0;
-    } else if (c == '#' &&
-               (i == 0 || buf[i - 1] == ' ' || buf[i - 1] == '\t' || buf[i - 1] == '\n')) {
+      indent = 0;
+      line_start = 1;
+      last = '\n';
+      prev_opener = 0;
+      continue;
+    }
+    if (line_start && c == ' ') {
+      indent++;
+      continue;
+    }
+    if (line_start) {
+      line_start = 0;
+      if (block_indent >= 0 && indent > block_indent) { /* a line of block text */
+        while (i + 1 < len && buf[i + 1] != '\n')
+          i++, col++;
+        continue;
+      }
+      block_indent = -1;
+    }
+    int opener = 0;
+    const char pc = i ? buf[i - 1] : '\n';
+    if (c == '#' && (pc == ' ' || pc == '\t' || pc == '\n')) {
       while (i + 1 < len && buf[i + 1] != '\n')
         i++, col++;
-    } else if ((c == '\'' || c == '"') && (i == 0 || strchr(" \t\n[{,:-?", buf[i - 1]) != NULL)) {
+    } else if ((c == '|' || c == '>') && (last == ':' || last == '-' || last == '\n')) {
+      /* a block scalar when only indicators and a comment follow on this line */
+      size_t k = i + 1;
+      while (k < len && strchr("+-0123456789", buf[k]) && buf[k])
+        k++;
+      while (k < len && (buf[k] == ' ' || buf[k] == '\t'))
+        k++;
+      if (k >= len || buf[k] == '\n' || buf[k] == '#') block_indent = indent;
+    } else if ((c == '\'' || c == '"') && strchr(" \t\n[{,:-?", pc) != NULL) {
       /* a quoted scalar starts at a token boundary; an apostrophe inside a word does not */
       for (i++, col++; i < len; i++, col++) {
         if (buf[i] == '\n') line++, col = 0;
@@ -1310,7 +1342,10 @@ static int prescan_flow_depth(loader *L, const char *buf, size_t len) {
             break;
         }
       }
-    } else if (c == '[' || c == '{') {
+    } else if ((c == '[' || c == '{') &&
+               (prev_opener || (strchr(" \t\n,:", pc) && strchr("\n[{,:-?", last)))) {
+      /* a flow collection starts at a token boundary, not inside a plain scalar */
+      opener = 1;
       if (++depth == LOAD_MAX_DEPTH + 1) at_line = line, at_col = col;
       if (depth > PRESCAN_MAX_DEPTH) {
         fail_pos(L, TSG_ERR_INPUT, at_line, at_col, "nesting deeper than %d levels",
@@ -1320,6 +1355,8 @@ static int prescan_flow_depth(loader *L, const char *buf, size_t len) {
     } else if ((c == ']' || c == '}') && depth > 0) {
       depth--;
     }
+    prev_opener = opener;
+    if (c != ' ' && c != '\t') last = c;
   }
   return 0;
 }
