@@ -363,7 +363,9 @@ TSG_API tsg_status tsg_sim_get_constraint_forces(tsg_sim *sim, double *tc, int *
 /// A controller of actuated strings: writes the strings' rest lengths (m, one per
 /// string, prefilled with the current ones) from time @p t (s) and the state of the
 /// model's nodes (@p xyz in m, @p vel in m/s, 3 × nodes each). It is called at every
-/// right-hand-side evaluation, so it must be a smooth function of its arguments. Return 0
+/// right-hand-side evaluation (and at the output state by the getters of tensions,
+/// energies and accelerations), so it must be a smooth, stateless function of its
+/// arguments. Work done by actuation is not in the energy audit. Return 0
 /// for ok, > 0 for a recoverable failure (bdf retries with a smaller step; the explicit
 /// methods cannot and stop), < 0 to stop the run (tsg_sim_advance() then returns
 /// TSG_ERR_SOLVER and tsg_sim_error() says so).

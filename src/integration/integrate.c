@@ -349,7 +349,8 @@ static tsg_status check_step(tsg_sim *s, double t) {
     if (!(m->s_strain_limit[k] > 0)) continue;
     double sv[3];
     v3_sub(s->n + 3 * m->s_node[2 * k + 1], s->n + 3 * m->s_node[2 * k], sv);
-    double strain = (v3_norm(sv) - s->l0[k]) / s->l0[k];
+    const double *l0 = s->ctrl ? s->l0_ctrl : s->l0; /* as at the last evaluation */
+    double strain = (v3_norm(sv) - l0[k]) / l0[k];
     if (strain > m->s_strain_limit[k]) {
       sim_fail(s,
                "at t = %.9g s: string %d (nodes %d-%d) is stretched to strain %.4g, past "
@@ -396,9 +397,10 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   s->m = m;
   s->o = opt ? *opt : m->sim;
   s->first_contact = -1;
-  if (!(s->o.rtol > 0) || !(s->o.atol > 0) || !(s->o.t_end > 0) || s->o.max_steps <= 0) {
-    if (err && err_size)
-      snprintf(err, err_size, "invalid simulation options (rtol, atol, t_end > 0)");
+  char msg[256];
+  const char *bad = tsgi_sim_options_check(&s->o, msg, sizeof msg);
+  if (bad) {
+    if (err && err_size) snprintf(err, err_size, "invalid simulation option %s: %s", bad, msg);
     free(s);
     return TSG_ERR_ARG;
   }
@@ -413,7 +415,10 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   tsg_status st = (s->n && s->nd && s->ndd && s->l0 && s->l0_ctrl && s->fxyz && s->fvel)
                       ? TSG_OK
                       : TSG_ERR_NOMEM;
-  if (!st) memcpy(s->l0, m->s_l0, sizeof(double) * (size_t)m->ns);
+  if (!st) {
+    memcpy(s->l0, m->s_l0, sizeof(double) * (size_t)m->ns);
+    memcpy(s->l0_ctrl, m->s_l0, sizeof(double) * (size_t)m->ns);
+  }
   if (!st) {
     st = tsgi_dyn_create(m, s->o.solver, &s->dyn);
     if (!st) tsgi_dyn_set_rest_lengths(s->dyn, s->l0);
@@ -476,7 +481,13 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
     sim_fail(s, "cannot advance backwards from t = %g s to %g s", s->t, t);
     return TSG_ERR_ARG;
   }
+  long taken = 0;
   while (s->tn < t) {
+    if (++taken > s->o.max_steps) {
+      sim_fail(s, "at t = %.9g s: more than max_steps = %ld steps to reach t = %g s", s->tn,
+               s->o.max_steps, t);
+      return TSG_ERR_SOLVER;
+    }
     if (s->interrupt) {
       sim_fail(s, "interrupted at t = %.9g s", s->tn);
       return TSG_ERR_INTERRUPTED;
@@ -549,8 +560,17 @@ tsg_status tsg_sim_advance(tsg_sim *s, double t) {
       return TSG_ERR_SOLVER;
     }
   }
+  /* the interpolated output must be finite and within the drift bounds too */
+  {
+    const double *yo = N_VGetArrayPointer(s->yout);
+    for (int k = 0; k < 2 * s->m->nr; k++)
+      if (!isfinite(yo[k])) {
+        sim_fail(s, "at t = %.9g s: the interpolated state is not finite", t);
+        s->failed_status = TSG_ERR_DIVERGED;
+        return s->failed_status;
+      }
+  }
   s->t = t;
-  /* measure the drift of the interpolated output too */
   tsgi_expand(s->m, N_VGetArrayPointer(s->yout), s->n, 0);
   int w;
   double e = bar_drift(s->m, s->n, &w), ce = constraint_drift(s->m, s->n);
@@ -610,6 +630,7 @@ tsg_status tsg_sim_get_state(const tsg_sim *cs, double *xyz, double *vel) {
 tsg_status tsg_sim_get_accelerations(tsg_sim *s, double *acc) {
   if (!s || !acc) return TSG_ERR_ARG;
   output_full(s);
+  (void)active_l0(s); /* a controller sets the rest lengths of this state */
   tsg_status st = tsgi_dyn_eval(s->dyn, s->t, s->n, s->nd, s->ndd, NULL);
   if (st) return st;
   to_file_nodes(s->m, s->ndd, acc);
@@ -706,6 +727,7 @@ tsg_status tsg_sim_get_constraint_forces(tsg_sim *s, double *tc, int *n) {
   *n = s->m->np;
   if (!tc) return TSG_OK;
   output_full(s);
+  (void)active_l0(s);
   tsg_status st = tsgi_dyn_eval(s->dyn, s->t, s->n, s->nd, NULL, NULL);
   if (st) return st;
   memcpy(tc, tsgi_dyn_tc(s->dyn), sizeof(double) * (size_t)s->m->np);
@@ -719,15 +741,36 @@ tsg_status tsg_sim_get_constraint_forces(tsg_sim *s, double *tc, int *n) {
 
 #define CKPT_MAGIC "tsgflow-checkpoint/1"
 
-static unsigned long model_fingerprint(const tsg_model *m) {
-  unsigned long h = 1469598103UL;
-  for (int c = 0; c < m->ncoord; c++) {
-    double v = m->n0[c];
-    unsigned char b[sizeof v];
-    memcpy(b, &v, sizeof v);
-    for (size_t k = 0; k < sizeof v; k++)
+static unsigned long hash_doubles(unsigned long h, const double *v, int n) {
+  for (int i = 0; i < n; i++) {
+    unsigned char b[sizeof(double)];
+    memcpy(b, v + i, sizeof b);
+    for (size_t k = 0; k < sizeof b; k++)
       h = (h ^ b[k]) * 1099511628211UL;
   }
+  return h;
+}
+
+/* The model a checkpoint belongs to: geometry, members, environment. */
+static unsigned long model_fingerprint(const tsg_model *m) {
+  unsigned long h = 1469598103UL;
+  h = hash_doubles(h, m->n0, m->ncoord);
+  h = hash_doubles(h, m->mb, m->nb);
+  h = hash_doubles(h, m->dia, m->nb);
+  h = hash_doubles(h, m->mA, m->nb);
+  h = hash_doubles(h, m->s_k, m->ns);
+  h = hash_doubles(h, m->s_mu, m->ns);
+  h = hash_doubles(h, m->s_l0, m->ns);
+  h = hash_doubles(h, m->w, m->ncoord);
+  double env[8] = {m->fluid.enabled ? m->fluid.density : 0,
+                   m->fluid.viscosity,
+                   m->fluid.velocity[0],
+                   m->fluid.velocity[1],
+                   m->fluid.velocity[2],
+                   m->ground.enabled ? m->ground.stiffness : 0,
+                   m->ground.damping,
+                   m->ground.height};
+  h = hash_doubles(h, env, 8);
   return h ^ (unsigned long)m->nr ^ ((unsigned long)m->ns << 20);
 }
 
@@ -800,6 +843,10 @@ tsg_status tsg_sim_restore(tsg_sim *s, const char *path) {
   s->max_con_err = e2;
   s->first_contact = e3;
   s->failed_status = TSG_OK;
+  s->rhs_status = TSG_OK;
+  s->ctrl_status = 0;
+  s->interrupt = 0;
+  s->project_pending = 0;
   s->root_active = root;
   integrator_free(s);
   tsg_status rs = integrator_init(s, t);

@@ -337,6 +337,31 @@ static int cmp_bar_pair(const void *pa, const void *pb) {
   return x->bar < y->bar ? -1 : x->bar > y->bar;
 }
 
+const char *tsgi_sim_options_check(const tsg_sim_options *o, char *msg, size_t n) {
+#define BAD(field, ...)                                                                  \
+  do {                                                                                   \
+    snprintf(msg, n, __VA_ARGS__);                                                       \
+    return field;                                                                        \
+  } while (0)
+  if (!(isfinite(o->t_end) && o->t_end > 0)) BAD("t_end", "t_end must be > 0 s, got %g", o->t_end);
+  if (!(isfinite(o->output_dt) && o->output_dt > 0))
+    BAD("output_dt", "output_dt must be > 0 s, got %g", o->output_dt);
+  if (!(isfinite(o->rtol) && o->rtol > 0 && o->rtol < 1))
+    BAD("rtol", "rtol must be in (0, 1), got %g", o->rtol);
+  if (!(isfinite(o->atol) && o->atol > 0)) BAD("atol", "atol must be > 0, got %g", o->atol);
+  if (o->max_steps <= 0) BAD("max_steps", "max_steps must be > 0, got %ld", o->max_steps);
+  if (!(isfinite(o->min_step) && o->min_step >= 0))
+    BAD("min_step", "min_step must be >= 0 s, got %g", o->min_step);
+  if (!(isfinite(o->max_drift) && o->max_drift > 0))
+    BAD("max_drift", "max_drift must be > 0 m, got %g", o->max_drift);
+  if ((int)o->method < TSG_METHOD_DP45 || (int)o->method > TSG_METHOD_BDF)
+    BAD("method", "unknown method %d", (int)o->method);
+  if ((int)o->solver < TSG_SOLVER_AUTO || (int)o->solver > TSG_SOLVER_SPARSE)
+    BAD("solver", "unknown solver %d", (int)o->solver);
+#undef BAD
+  return NULL;
+}
+
 static tsg_status validate_items(tsg_model *m) {
   tsg_status st;
   const double scale = model_scale(m); /* once: it visits every node */
@@ -549,34 +574,9 @@ static tsg_status validate_items(tsg_model *m) {
                              "fluid: a wave needs a finite period > 0 and a finite height >= 0");
   }
   {
-    const tsg_sim_options *o = &m->sim;
-    if (!(isfinite(o->t_end) && o->t_end > 0))
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "t_end",
-                             "simulation: t_end must be > 0 s, got %g", o->t_end);
-    if (!(isfinite(o->output_dt) && o->output_dt > 0))
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "output_dt",
-                             "simulation: output_dt must be > 0 s, got %g", o->output_dt);
-    if (!(isfinite(o->rtol) && o->rtol > 0 && o->rtol < 1))
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "rtol",
-                             "simulation: rtol must be in (0, 1), got %g", o->rtol);
-    if (!(isfinite(o->atol) && o->atol > 0))
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "atol",
-                             "simulation: atol must be > 0, got %g", o->atol);
-    if (o->max_steps <= 0)
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "max_steps",
-                             "simulation: max_steps must be > 0, got %ld", o->max_steps);
-    if (!(isfinite(o->min_step) && o->min_step >= 0))
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "min_step",
-                             "simulation: min_step must be >= 0 s, got %g", o->min_step);
-    if (!(isfinite(o->max_drift) && o->max_drift > 0))
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "max_drift",
-                             "simulation: max_drift must be > 0 m, got %g", o->max_drift);
-    if ((int)o->method < TSG_METHOD_DP45 || (int)o->method > TSG_METHOD_BDF)
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "method", "simulation: unknown method %d",
-                             (int)o->method);
-    if ((int)o->solver < TSG_SOLVER_AUTO || (int)o->solver > TSG_SOLVER_SPARSE)
-      return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "solver", "simulation: unknown solver %d",
-                             (int)o->solver);
+    char msg[256];
+    const char *field = tsgi_sim_options_check(&m->sim, msg, sizeof msg);
+    if (field) return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, field, "simulation: %s", msg);
   }
   return TSG_OK;
 }
@@ -865,7 +865,7 @@ tsg_status tsg_model_get_info(const tsg_model *m, tsg_model_info *info) {
 
 tsg_status tsg_model_get_nodes(const tsg_model *m, double *xyz) {
   if (!m || !xyz) return TSG_ERR_ARG;
-  memcpy(xyz, m->node_xyz, sizeof(double) * 3 * (size_t)m->n_nodes);
+  if (m->n_nodes) memcpy(xyz, m->node_xyz, sizeof(double) * 3 * (size_t)m->n_nodes);
   return TSG_OK;
 }
 

@@ -98,4 +98,8 @@ tsg_status tsgi_model_fail(tsg_model *m, tsg_item_kind kind, int index, const ch
 #endif
     ;
 
+/* Check simulation options; NULL if they are valid, else the name of the first bad
+   field with a message in msg. Shared by finalisation and tsg_sim_create(). */
+const char *tsgi_sim_options_check(const tsg_sim_options *o, char *msg, size_t n);
+
 #endif
