@@ -203,6 +203,15 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     tsg_model_destroy(&m);
     return EXIT_USAGE;
   }
+  /* a model the solver refuses (too large, singular) leaves no files behind */
+  tsg_sim *sim = NULL;
+  st = tsg_sim_create(m, &o, &sim, err, sizeof err);
+  if (st) {
+    fprintf(stderr, "%s: error: %s\n", a->model, err);
+    free(ever);
+    tsg_model_destroy(&m);
+    return cli_exit_for(st);
+  }
   snprintf(csvpath, sizeof csvpath, "%s/trajectory.csv", a->outdir);
   /* when resuming, the rows after the checkpoint are cut once its time is known */
   FILE *csv = fopen(csvpath, a->resume ? "r+" : "w");
@@ -210,6 +219,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     fprintf(stderr, "%s: error: cannot %s: %s\n", csvpath, a->resume ? "reopen" : "write",
             strerror(errno));
     free(ever);
+    tsg_sim_destroy(&sim);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
   }
@@ -218,17 +228,9 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     fprintf(stderr, "%s: error: cannot write a copy of the model\n", path);
     fclose(csv);
     free(ever);
+    tsg_sim_destroy(&sim);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
-  }
-  tsg_sim *sim = NULL;
-  st = tsg_sim_create(m, &o, &sim, err, sizeof err);
-  if (st) {
-    fprintf(stderr, "%s: error: %s\n", a->model, err);
-    fclose(csv);
-    free(ever);
-    tsg_model_destroy(&m);
-    return cli_exit_for(st);
   }
   tsgi_summary sum;
   memset(&sum, 0, sizeof sum);
@@ -285,6 +287,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   long K = (long)floor(o.t_end / o.output_dt + 1e-9);
   int extra = fabs((double)K * o.output_dt - o.t_end) > 1e-9 * o.t_end; /* t_end off grid */
   tsg_status run_st = TSG_OK;
+  char io_reason[4200] = "";
   long k0 = a->resume ? rr.row + 1 : 0;
   int rows = (int)k0, drew = 0;
   double t_done = a->resume ? tsg_sim_time(sim) : 0;
@@ -297,6 +300,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     tsg_sim_get_state(sim, xyz, vel);
     tsgi_csv_row(csv, t, N, xyz, vel);
     if (fflush(csv) || ferror(csv)) {
+      snprintf(io_reason, sizeof io_reason, "%s: cannot write: %s", csvpath, strerror(errno));
       fprintf(stderr, "%s: error: cannot write: %s\n", csvpath, strerror(errno));
       run_st = TSG_ERR_IO;
       break;
@@ -312,6 +316,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
       /* the state first, then the options: a kill between the two leaves options that
          --resume corrects from the state's own time */
       if (tsg_sim_save(sim, ckpt) || write_resume(a->outdir, &rr, ever, info.strings)) {
+        snprintf(io_reason, sizeof io_reason, "%s: cannot write the checkpoint", a->outdir);
         fprintf(stderr, "%s: error: cannot write the checkpoint\n", a->outdir);
         run_st = TSG_ERR_IO;
         break;
@@ -349,7 +354,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   sum.slack = slack;
   sum.ever_slack = everl;
   sum.status = run_st == TSG_OK ? "ok" : run_st == TSG_ERR_INTERRUPTED ? "interrupted" : "failed";
-  sum.reason = run_st ? tsg_sim_error(sim) : NULL;
+  sum.reason = run_st == TSG_ERR_IO ? io_reason : run_st ? tsg_sim_error(sim) : NULL;
   sum.model = a->model;
   sum.method = tsgi_method_name(o.method);
   sum.solver = tsgi_solver_name(o.solver);
