@@ -89,14 +89,16 @@ typedef struct {
   int slack_end[16];
   int n_slack_end;
   const char *signal; /* which coordinate gave the period */
+  int signal_index;   /* 0..8: x4, y4, z4, x5, ... */
 } measures;
 
-/* The coordinate of nodes 4-6 with the largest spread, as a series. */
-static void pick_signal(const tsgi_trajectory *tr, double *s, const char **name) {
+/* A coordinate of nodes 4-6 as a series: @p force (0..8), or the one with the largest
+ * spread when force < 0. Returns its index. */
+static int pick_signal(const tsgi_trajectory *tr, double *s, const char **name, int force) {
   static const char *names[9] = {"x4", "y4", "z4", "x5", "y5", "z5", "x6", "y6", "z6"};
   double best = -1;
-  int bi = 0;
-  for (int j = 0; j < 9; j++) {
+  int bi = force >= 0 ? force : 0;
+  for (int j = 0; j < 9 && force < 0; j++) {
     double lo = INFINITY, hi = -INFINITY;
     for (int k = 0; k < tr->n_rows; k++) {
       double v = tsgi_trajectory_pos(tr, k, 4 + j / 3)[j % 3];
@@ -108,9 +110,12 @@ static void pick_signal(const tsgi_trajectory *tr, double *s, const char **name)
   for (int k = 0; k < tr->n_rows; k++)
     s[k] = tsgi_trajectory_pos(tr, k, 4 + bi / 3)[bi % 3];
   *name = names[bi];
+  return bi;
 }
 
-static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double contact,
+/* Measures of one run; @p signal forces the coordinate of the period (< 0: choose), so
+ * that a pair of runs is compared on the same coordinate. */
+static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double contact, int signal,
                         measures *out) {
   memset(out, 0, sizeof *out);
   const int K = tr->n_rows;
@@ -120,21 +125,28 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
     out->period = out->decay_1pct = NAN;
     return;
   }
-  pick_signal(tr, s, &out->signal);
-  /* period: up-crossings of the mean of the second half (the motion's centre) */
-  double mean = 0;
+  out->signal_index = pick_signal(tr, s, &out->signal, signal);
+  /* period: up-crossings of the mean of the second half (the motion's centre), each
+     counted only after the signal went 2 % of its amplitude below the mean, so that
+     noise about a settled state adds none */
+  double mean = 0, amp = 0;
   for (int k = K / 2; k < K; k++)
     mean += s[k];
   mean /= (double)(K - K / 2);
+  for (int k = 0; k < K; k++)
+    amp = fmax(amp, fabs(s[k] - mean));
   double tfirst = NAN, tlast = NAN;
-  int ncross = 0;
-  for (int k = 1; k < K; k++)
-    if (s[k - 1] < mean && s[k] >= mean) {
+  int ncross = 0, armed = 0;
+  for (int k = 1; k < K; k++) {
+    if (s[k - 1] < mean - 0.02 * amp) armed = 1;
+    if (armed && s[k - 1] < mean && s[k] >= mean) {
+      armed = 0;
       double tc = tr->t[k - 1] + (tr->t[k] - tr->t[k - 1]) * (mean - s[k - 1]) / (s[k] - s[k - 1]);
       if (!ncross) tfirst = tc;
       tlast = tc;
       ncross++;
     }
+  }
   out->period = ncross >= 3 ? (tlast - tfirst) / (ncross - 1) : NAN;
   /* decay: deviation from the final value */
   double fin = s[K - 1], a0 = 0;
@@ -418,7 +430,10 @@ int cmd_paper(int argc, char **argv) {
       code = EXIT_INTERNAL;
       break;
     }
-    measure_run(models[c], &traj[c], res[c].stats.first_ground_contact, &meas[c]);
+    /* a pair is measured on the coordinate its first run chose */
+    int partner = cases[c].partner;
+    measure_run(models[c], &traj[c], res[c].stats.first_ground_contact,
+                partner >= 0 ? meas[partner].signal_index : -1, &meas[c]);
   }
   if (code == EXIT_OK && plots) {
     for (int c = 0; c < NCASES; c++) {
