@@ -352,7 +352,8 @@ static void paper_usage(FILE *f) {
              "water at rest and at 3 m/s along x, Ex. 3 landing from 1 m without and with\n"
              "water. Writes DIR/<run>/{model.yaml,trajectory.csv,summary.json,*.png} and\n"
              "DIR/REPORT.md (default DIR: out/paper).\n"
-             "  --output-dt DT  output interval, s (default 0.01)\n"
+             "  --output-dt DT  output interval, s (default 0.01; Ex. 1 and 2 are sampled at\n"
+             "                  2 ms at least, their periods being 40-70 ms)\n"
              "  --check         assert the physics the study must show; exit 1 if not\n"
              "  --no-plots      skip the figures\n");
 }
@@ -415,6 +416,12 @@ int cmd_paper(int argc, char **argv) {
     a.model = path;
     a.outdir = sub;
     a.output_dt = output_dt;
+    /* the oscillations of Ex. 1 and 2 have periods of 40-70 ms: sample them at 2 ms at
+       least, so that the measured periods are not aliased whatever --output-dt says */
+    if (!cases[c].landing) {
+      double dt = isnan(output_dt) ? models[c]->sim.output_dt : output_dt;
+      a.output_dt = dt < 0.002 ? dt : 0.002;
+    }
     a.quiet = 1;
     a.no_progress = 1;
     fprintf(stderr, "tsgflow paper: [%d/%d] %s ... ", c + 1, NCASES, cases[c].title);
@@ -474,7 +481,8 @@ int cmd_paper(int argc, char **argv) {
               "The 3-bar prism of MODEL.md §5: radius 0.25 m, height 0.5 m, twist 150° "
               "(bar length %.4f m), bars 0.5 kg of diameter 0.04 m, strings k = 2000 N/m, "
               "µ = 0.1 N·s/m, water ρ = 1000 kg/m³, µ = 1.0e-3 Pa·s, ct = cp = ca = 1; "
-              "dp45 (ode45's pair), rtol %g, atol %g, output every %g s. "
+              "dp45 (ode45's pair), rtol %g, atol %g, output every %g s (Ex. 1 and 2 "
+              "every 2 ms at most, to resolve their periods). "
               "Whole study: %.2f s wall on this machine.\n\n",
               models[0]->L[0], models[0]->sim.rtol, models[0]->sim.atol,
               isnan(output_dt) ? models[0]->sim.output_dt : output_dt, wall_total);
