@@ -92,26 +92,24 @@ static void jstr(FILE *f, const char *s) {
 }
 
 static void jenergy(FILE *f, const char *key, const tsg_energy *e) {
-  fprintf(f, "  \"%s\": {\"kinetic\": ", key);
-  jnum(f, e->kinetic);
-  fputs(", \"strings\": ", f);
-  jnum(f, e->strings);
-  fputs(", \"gravity\": ", f);
-  jnum(f, e->gravity);
-  fputs(", \"ground\": ", f);
-  jnum(f, e->ground);
-  fputs(", \"loads\": ", f);
-  jnum(f, e->loads);
-  fputs(", \"total\": ", f);
-  jnum(f, e->total);
-  fputs(", \"work_damping\": ", f);
-  jnum(f, e->work_damping);
-  fputs(", \"work_fluid\": ", f);
-  jnum(f, e->work_fluid);
-  fputs(", \"work_ground\": ", f);
-  jnum(f, e->work_ground);
-  fputs(", \"work_friction\": ", f);
-  jnum(f, e->work_friction);
+  const struct {
+    const char *name;
+    double v;
+  } items[] = {{"kinetic", e->kinetic},
+               {"strings", e->strings},
+               {"gravity", e->gravity},
+               {"ground", e->ground},
+               {"loads", e->loads},
+               {"total", e->total},
+               {"work_damping", e->work_damping},
+               {"work_fluid", e->work_fluid},
+               {"work_ground", e->work_ground},
+               {"work_friction", e->work_friction}};
+  fprintf(f, "  \"%s\": {", key);
+  for (size_t k = 0; k < sizeof items / sizeof items[0]; k++) {
+    fprintf(f, "%s\"%s\": ", k ? ", " : "", items[k].name);
+    jnum(f, items[k].v);
+  }
   fputs("},\n", f);
 }
 

@@ -338,10 +338,10 @@ static int cmp_bar_pair(const void *pa, const void *pb) {
 }
 
 const char *tsgi_sim_options_check(const tsg_sim_options *o, char *msg, size_t n) {
-#define BAD(field, ...)                                                                  \
-  do {                                                                                   \
-    snprintf(msg, n, __VA_ARGS__);                                                       \
-    return field;                                                                        \
+#define BAD(field, ...)                                                                            \
+  do {                                                                                             \
+    snprintf(msg, n, __VA_ARGS__);                                                                 \
+    return field;                                                                                  \
   } while (0)
   if (!(isfinite(o->t_end) && o->t_end > 0)) BAD("t_end", "t_end must be > 0 s, got %g", o->t_end);
   if (!(isfinite(o->output_dt) && o->output_dt > 0))

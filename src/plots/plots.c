@@ -1,6 +1,7 @@
 /* PNG figures with PLplot (pngcairo): stacked time-series panels, log-scale errors and
  * time-lapse 3D views of a structure. See plots.h for the design note. */
 #include "plots/plots.h"
+#include "core/errbuf.h"
 
 #include <errno.h>
 #include <math.h>
@@ -59,21 +60,6 @@ enum { STYLE_SOLID = 1, STYLE_DASHED = 3 };
 
 /* ---- errors ------------------------------------------------------------------------- */
 
-static tsg_status fail(char *err, size_t err_size, tsg_status st, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 4, 5)))
-#endif
-    ;
-static tsg_status fail(char *err, size_t err_size, tsg_status st, const char *fmt, ...) {
-  if (err && err_size) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, err_size, fmt, ap);
-    va_end(ap);
-  }
-  return st;
-}
-
 /* ---- one PLplot session per figure -------------------------------------------------- */
 
 /* Height in pixels of the default character of the figure being drawn (PLplot scales its
@@ -105,9 +91,9 @@ static tsg_status session_begin(session *s, const char *path, int width, int hei
   s->width = width;
   s->height = height;
   if (!have_pngcairo())
-    return fail(err, err_size, TSG_ERR_IO, "PLplot's pngcairo driver is not available");
+    return tsgi_errf(err, err_size, TSG_ERR_IO, "PLplot's pngcairo driver is not available");
   FILE *f = fopen(path, "wb");
-  if (!f) return fail(err, err_size, TSG_ERR_IO, "cannot write %s: %s", path, strerror(errno));
+  if (!f) return tsgi_errf(err, err_size, TSG_ERR_IO, "cannot write %s: %s", path, strerror(errno));
   plgstrm(&s->prev_stream);
   PLINT strm;
   plmkstrm(&strm);
@@ -127,7 +113,7 @@ static tsg_status session_begin(session *s, const char *path, int width, int hei
   if (s->errcode) {
     plend1();
     plsstrm(s->prev_stream);
-    return fail(err, err_size, TSG_ERR_IO, "PLplot: %s", s->errmsg);
+    return tsgi_errf(err, err_size, TSG_ERR_IO, "PLplot: %s", s->errmsg);
   }
   pladv(0);
   plfont(1);
@@ -149,7 +135,7 @@ static tsg_status session_end(session *s, const char *path, char *err, size_t er
     const char *m = s->errmsg;
     while (*m == '\n')
       m++;
-    return fail(err, err_size, TSG_ERR_IO, "PLplot: %s", m);
+    return tsgi_errf(err, err_size, TSG_ERR_IO, "PLplot: %s", m);
   }
   static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   unsigned char head[8];
@@ -157,7 +143,7 @@ static tsg_status session_end(session *s, const char *path, char *err, size_t er
   size_t got = f ? fread(head, 1, sizeof head, f) : 0;
   if (f) fclose(f);
   if (got != sizeof head || memcmp(head, sig, sizeof sig))
-    return fail(err, err_size, TSG_ERR_IO, "%s: PLplot did not write a PNG file", path);
+    return tsgi_errf(err, err_size, TSG_ERR_IO, "%s: PLplot did not write a PNG file", path);
   return TSG_OK;
 }
 
@@ -387,13 +373,14 @@ static void decade_label(PLINT axis, PLFLT value, char *label, PLINT length, PLP
 }
 
 static tsg_status check_curve(const tsgi_curve *c, char *err, size_t err_size) {
-  if (!c->t || !c->y || c->n < 1) return fail(err, err_size, TSG_ERR_ARG, "a curve has no points");
+  if (!c->t || !c->y || c->n < 1)
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "a curve has no points");
   return TSG_OK;
 }
 
 tsg_status tsgi_plot_figure(const char *path, const tsgi_figure *fig, char *err, size_t err_size) {
   if (!path || !fig || !fig->panels || fig->n_panels < 1 || fig->n_panels > 8)
-    return fail(err, err_size, TSG_ERR_ARG, "invalid figure");
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid figure");
   const int width = fig->width > 0 ? fig->width : 1200;
   const int height = fig->height > 0 ? fig->height : 900;
   double tlo = 0, thi = 0, legend_w = 0;
@@ -401,7 +388,7 @@ tsg_status tsgi_plot_figure(const char *path, const tsgi_figure *fig, char *err,
   for (int p = 0; p < fig->n_panels; p++) {
     const tsgi_panel *pan = &fig->panels[p];
     if (!pan->curves || pan->n_curves < 1)
-      return fail(err, err_size, TSG_ERR_ARG, "panel %d has no curves", p + 1);
+      return tsgi_errf(err, err_size, TSG_ERR_ARG, "panel %d has no curves", p + 1);
     for (int c = 0; c < pan->n_curves; c++) {
       tsg_status st = check_curve(&pan->curves[c], err, err_size);
       if (st) return st;
@@ -478,7 +465,7 @@ tsg_status tsgi_plot_figure(const char *path, const tsgi_figure *fig, char *err,
   }
   if (!st) page_title(fig->title, fig->subtitle, 0.5 * (left + right), width, height);
   tsg_status st_end = session_end(&s, path, err, err_size);
-  if (st) return fail(err, err_size, st, "%s", tsg_status_string(st));
+  if (st) return tsgi_errf(err, err_size, st, "%s", tsg_status_string(st));
   return st_end;
 }
 
@@ -489,10 +476,10 @@ tsg_status tsgi_plot_series(const char *path, const char *title, const char *con
                             const double *data, const char *const *labels, char *err,
                             size_t err_size) {
   if (!path || !t || !data || n_t < 1 || n_series < 1 || n_panels < 1 || n_panels > 8)
-    return fail(err, err_size, TSG_ERR_ARG, "invalid series");
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid series");
   tsgi_curve *curves = calloc((size_t)n_panels * (size_t)n_series, sizeof *curves);
   tsgi_panel panels[8];
-  if (!curves) return fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+  if (!curves) return tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
   for (int p = 0; p < n_panels; p++) {
     for (int s = 0; s < n_series; s++) {
       tsgi_curve *c = &curves[p * n_series + s];
@@ -519,7 +506,7 @@ tsg_status tsgi_plot_series_overlay(const char *path, const tsgi_overlay *ov, ch
                                     size_t err_size) {
   if (!path || !ov || !ov->t_a || !ov->t_b || !ov->data_a || !ov->data_b || ov->n_a < 1 ||
       ov->n_b < 1 || ov->n_series < 1 || ov->n_panels < 1 || ov->n_panels > 8)
-    return fail(err, err_size, TSG_ERR_ARG, "invalid overlay");
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid overlay");
   const int ns = ov->n_series, np = ov->n_panels;
   tsgi_curve *curves = calloc((size_t)np * (size_t)ns * 2, sizeof *curves);
   tsgi_curve *legend = calloc((size_t)ns + 2, sizeof *legend);
@@ -527,7 +514,7 @@ tsg_status tsgi_plot_series_overlay(const char *path, const tsgi_overlay *ov, ch
   if (!curves || !legend) {
     free(curves);
     free(legend);
-    return fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    return tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
   }
   const char *ra = ov->run_a ? ov->run_a : "A", *rb = ov->run_b ? ov->run_b : "B";
   /* the legend: one colour per series, then the line style of each run */
@@ -572,9 +559,9 @@ tsg_status tsgi_plot_log_series(const char *path, const char *title, const char 
                                 const double *t, int n_t, int n_series, const double *data,
                                 const char *const *labels, char *err, size_t err_size) {
   if (!path || !t || !data || n_t < 1 || n_series < 1)
-    return fail(err, err_size, TSG_ERR_ARG, "invalid series");
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid series");
   tsgi_curve *curves = calloc((size_t)n_series, sizeof *curves);
-  if (!curves) return fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+  if (!curves) return tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
   for (int s = 0; s < n_series; s++) {
     curves[s].label = labels ? labels[s] : NULL;
     curves[s].t = t;
@@ -639,18 +626,18 @@ static void format_velocity(char *buf, size_t n, const double u[3]) {
 
 static tsg_status check_views(const tsgi_structure_views *v, char *err, size_t err_size) {
   if (!v || v->n_nodes < 1 || v->n_frames < 1 || v->n_frames > 6 || !v->times || !v->xyz)
-    return fail(err, err_size, TSG_ERR_ARG, "invalid structure views");
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid structure views");
   if ((v->n_bars > 0 && !v->bar_nodes) || (v->n_strings > 0 && !v->string_nodes) || v->n_bars < 0 ||
       v->n_strings < 0)
-    return fail(err, err_size, TSG_ERR_ARG, "invalid structure topology");
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid structure topology");
   for (int i = 0; i < 2 * v->n_bars; i++)
     if (v->bar_nodes[i] < 1 || v->bar_nodes[i] > v->n_nodes)
-      return fail(err, err_size, TSG_ERR_ARG, "bar %d: node %d out of range 1..%d", i / 2 + 1,
-                  v->bar_nodes[i], v->n_nodes);
+      return tsgi_errf(err, err_size, TSG_ERR_ARG, "bar %d: node %d out of range 1..%d", i / 2 + 1,
+                       v->bar_nodes[i], v->n_nodes);
   for (int i = 0; i < 2 * v->n_strings; i++)
     if (v->string_nodes[i] < 1 || v->string_nodes[i] > v->n_nodes)
-      return fail(err, err_size, TSG_ERR_ARG, "string %d: node %d out of range 1..%d", i / 2 + 1,
-                  v->string_nodes[i], v->n_nodes);
+      return tsgi_errf(err, err_size, TSG_ERR_ARG, "string %d: node %d out of range 1..%d",
+                       i / 2 + 1, v->string_nodes[i], v->n_nodes);
   return TSG_OK;
 }
 
@@ -822,7 +809,7 @@ static double key_entry(double x, double y, int colour, double line_width, int b
 
 tsg_status tsgi_plot_structure_3d(const char *path, const char *title,
                                   const tsgi_structure_views *v, char *err, size_t err_size) {
-  if (!path) return fail(err, err_size, TSG_ERR_ARG, "no output path");
+  if (!path) return tsgi_errf(err, err_size, TSG_ERR_ARG, "no output path");
   tsg_status st = check_views(v, err, err_size);
   if (st) return st;
   view3d b;

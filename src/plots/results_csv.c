@@ -1,5 +1,6 @@
 /* Reader of trajectory.csv (see results_csv.h for the contract). */
 #include "plots/results_csv.h"
+#include "core/errbuf.h"
 
 #include <errno.h>
 #include <math.h>
@@ -7,21 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static tsg_status fail(char *err, size_t err_size, tsg_status st, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 4, 5)))
-#endif
-    ;
-static tsg_status fail(char *err, size_t err_size, tsg_status st, const char *fmt, ...) {
-  if (err && err_size) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, err_size, fmt, ap);
-    va_end(ap);
-  }
-  return st;
-}
 
 void tsgi_trajectory_free(tsgi_trajectory *tr) {
   if (!tr) return;
@@ -69,10 +55,11 @@ static tsg_status read_header(const char *path, char *line, int *n_nodes, char *
                               size_t err_size) {
   const size_t cols = count_fields(line);
   if (cols < 7 || (cols - 1) % 6 != 0)
-    return fail(err, err_size, TSG_ERR_INPUT,
-                "%s:1: header has %zu columns; expected t and 6 per node (1 + 6n)", path, cols);
+    return tsgi_errf(err, err_size, TSG_ERR_INPUT,
+                     "%s:1: header has %zu columns; expected t and 6 per node (1 + 6n)", path,
+                     cols);
   if (cols > 1 + 6 * (size_t)10000000)
-    return fail(err, err_size, TSG_ERR_INPUT, "%s:1: too many columns", path);
+    return tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:1: too many columns", path);
   const int n = (int)((cols - 1) / 6);
   char *save = NULL, want[48];
   int c = 0;
@@ -84,11 +71,11 @@ static tsg_status read_header(const char *path, char *line, int *n_nodes, char *
       tok[--l] = 0;
     column_name(c, n, want, sizeof want);
     if (strcmp(tok, want))
-      return fail(err, err_size, TSG_ERR_INPUT, "%s:1: column %d is '%.40s', expected '%s'", path,
-                  c + 1, tok, want);
+      return tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:1: column %d is '%.40s', expected '%s'",
+                       path, c + 1, tok, want);
   }
   if (c != (int)cols) /* empty fields: strtok skipped them */
-    return fail(err, err_size, TSG_ERR_INPUT, "%s:1: empty column name in the header", path);
+    return tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:1: empty column name in the header", path);
   *n_nodes = n;
   return TSG_OK;
 }
@@ -141,10 +128,10 @@ static int grow(tsgi_trajectory *tr, int *cap, size_t per_row) {
 
 tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *err,
                                 size_t err_size) {
-  if (!path || !out) return fail(err, err_size, TSG_ERR_ARG, "no file or no output");
+  if (!path || !out) return tsgi_errf(err, err_size, TSG_ERR_ARG, "no file or no output");
   memset(out, 0, sizeof *out);
   FILE *f = fopen(path, "r");
-  if (!f) return fail(err, err_size, TSG_ERR_IO, "cannot read %s: %s", path, strerror(errno));
+  if (!f) return tsgi_errf(err, err_size, TSG_ERR_IO, "cannot read %s: %s", path, strerror(errno));
 
   tsg_status st = TSG_OK;
   char *line = NULL, *next = NULL;
@@ -153,8 +140,8 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
   ssize_t len = getline(&line, &cap_line, f);
   long lineno = 1;
   if (len < 0) {
-    st = fail(err, err_size, ferror(f) ? TSG_ERR_IO : TSG_ERR_INPUT, "%s: %s", path,
-              ferror(f) ? strerror(errno) : "empty file");
+    st = tsgi_errf(err, err_size, ferror(f) ? TSG_ERR_IO : TSG_ERR_INPUT, "%s: %s", path,
+                   ferror(f) ? strerror(errno) : "empty file");
     goto done;
   }
   chomp(line, &len);
@@ -164,7 +151,7 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
   const size_t per_row = 3 * (size_t)out->n_nodes, cols = 1 + 2 * per_row;
   row = malloc(sizeof(double) * cols);
   if (!row) {
-    st = fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    st = tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
     goto done;
   }
   int cap = 0;
@@ -185,28 +172,30 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
         break;
       }
       if (nf != cols) {
-        st = fail(err, err_size, TSG_ERR_INPUT, "%s:%ld: %zu fields, expected %zu (t and %d nodes)",
-                  path, lineno, nf, cols, out->n_nodes);
+        st = tsgi_errf(err, err_size, TSG_ERR_INPUT,
+                       "%s:%ld: %zu fields, expected %zu (t and %d nodes)", path, lineno, nf, cols,
+                       out->n_nodes);
         goto done;
       }
       if (bad >= 0) {
         char name[48];
         column_name((int)bad, out->n_nodes, name, sizeof name);
-        st = fail(err, err_size, TSG_ERR_INPUT, "%s:%ld: field %ld (%s) is not a number", path,
-                  lineno, bad + 1, name);
+        st = tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: field %ld (%s) is not a number", path,
+                       lineno, bad + 1, name);
         goto done;
       }
       if (!isfinite(row[0])) {
-        st = fail(err, err_size, TSG_ERR_INPUT, "%s:%ld: time is not finite", path, lineno);
+        st = tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: time is not finite", path, lineno);
         goto done;
       }
       if (out->n_rows > 0 && row[0] < out->t[out->n_rows - 1]) {
-        st = fail(err, err_size, TSG_ERR_INPUT, "%s:%ld: time %.17g goes back (previous %.17g)",
-                  path, lineno, row[0], out->t[out->n_rows - 1]);
+        st =
+            tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: time %.17g goes back (previous %.17g)",
+                      path, lineno, row[0], out->t[out->n_rows - 1]);
         goto done;
       }
       if (!grow(out, &cap, per_row)) {
-        st = fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+        st = tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
         goto done;
       }
       out->t[out->n_rows] = row[0];
@@ -225,11 +214,11 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
     len = next_len;
   }
   if (ferror(f)) {
-    st = fail(err, err_size, TSG_ERR_IO, "%s: read error: %s", path, strerror(errno));
+    st = tsgi_errf(err, err_size, TSG_ERR_IO, "%s: read error: %s", path, strerror(errno));
     goto done;
   }
   if (out->n_rows == 0)
-    st = fail(err, err_size, TSG_ERR_INPUT, "%s: no complete data row after the header", path);
+    st = tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s: no complete data row after the header", path);
 done:
   free(line);
   free(next);

@@ -1,6 +1,7 @@
 /* The figures of a run: derived quantities (bar length and fixed-node errors) and the
  * set of PNG files that `tsgflow plot` writes. See run_figures.h. */
 #include "plots/run_figures.h"
+#include "core/errbuf.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -11,21 +12,6 @@
 #include "core/vec3.h"
 #include "model/model_impl.h"
 #include "plots/plots.h"
-
-static tsg_status fail(char *err, size_t err_size, tsg_status st, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 4, 5)))
-#endif
-    ;
-static tsg_status fail(char *err, size_t err_size, tsg_status st, const char *fmt, ...) {
-  if (err && err_size) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, err_size, fmt, ap);
-    va_end(ap);
-  }
-  return st;
-}
 
 /* ---- derived quantities ------------------------------------------------------------ */
 
@@ -140,7 +126,7 @@ static tsg_status figure_path(const tsgi_run_plot *req, const char *name, char *
   const int slash = l > 0 && req->dir[l - 1] == '/';
   int w = snprintf(buf, TSGI_FIG_PATH_MAX, "%s%s%s", req->dir, slash ? "" : "/", name);
   if (w < 0 || w >= TSGI_FIG_PATH_MAX)
-    return fail(err, err_size, TSG_ERR_ARG, "output path too long: %s/%s", req->dir, name);
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "output path too long: %s/%s", req->dir, name);
   return TSG_OK;
 }
 
@@ -231,7 +217,7 @@ static tsg_status draw_nodes(const tsgi_run_plot *req, tsgi_run_plot_result *res
         figure_path(req, velocity ? "velocities.png" : "coordinates.png", path, err, err_size);
     if (st) return st;
     double *d = node_series(req->run, nodes, n_sel, velocity);
-    if (!d) return fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    if (!d) return tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
     snprintf(title, sizeof title, "%s of the nodes: %s", velocity ? "Velocities" : "Coordinates",
              run);
     const char *yl[3] = {vel_labels[0], vel_labels[1], vel_labels[2]};
@@ -259,7 +245,7 @@ static tsg_status draw_overlays(const tsgi_run_plot *req, tsgi_run_plot_result *
     if (!a || !b) {
       free(a);
       free(b);
-      return fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+      return tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
     }
     snprintf(title, sizeof title, "%s of the nodes: %s and %s",
              velocity ? "Velocities" : "Coordinates", ra, rb);
@@ -302,12 +288,12 @@ static tsg_status draw_bar_errors(const tsgi_run_plot *req, tsgi_run_plot_result
   char *text = malloc(64 * (size_t)m->n_bars);
   const char **labels = malloc(sizeof(char *) * (size_t)m->n_bars);
   if (!e || !text || !labels) {
-    st = fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    st = tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
     goto done;
   }
   st = tsgi_bar_length_errors(m, tr, e);
   if (st) {
-    st = fail(err, err_size, st, "bar length errors: the model does not match the run");
+    st = tsgi_errf(err, err_size, st, "bar length errors: the model does not match the run");
     goto done;
   }
   for (int b = 0; b < m->n_bars; b++) {
@@ -333,7 +319,7 @@ static tsg_status draw_fixed_errors(const tsgi_run_plot *req, tsgi_run_plot_resu
   char path[TSGI_FIG_PATH_MAX], title[256];
   int nf = 0;
   tsg_status st = tsgi_model_fixed_nodes(m, NULL, NULL, NULL, 0, &nf);
-  if (st) return fail(err, err_size, st, "the model's fix constraints are invalid");
+  if (st) return tsgi_errf(err, err_size, st, "the model's fix constraints are invalid");
   if (nf == 0) {
     note(res, "fixed_node_error.png: the model has no fixed nodes");
     return TSG_OK;
@@ -346,13 +332,13 @@ static tsg_status draw_fixed_errors(const tsgi_run_plot *req, tsgi_run_plot_resu
   char *text = malloc(64 * (size_t)nf);
   const char **labels = malloc(sizeof(char *) * (size_t)nf);
   if (!e || !nodes || !axes || !text || !labels) {
-    st = fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    st = tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
     goto done;
   }
   tsgi_model_fixed_nodes(m, nodes, axes, NULL, nf, &nf);
   st = tsgi_fixed_node_errors(m, tr, e);
   if (st) {
-    st = fail(err, err_size, st, "fixed-node errors: the model does not match the run");
+    st = tsgi_errf(err, err_size, st, "fixed-node errors: the model does not match the run");
     goto done;
   }
   for (int f = 0; f < nf; f++) {
@@ -392,7 +378,7 @@ static tsg_status draw_timelapse(const tsgi_run_plot *req, tsgi_run_plot_result 
   int *strings = malloc(sizeof(int) * 2 * (size_t)(m->n_strings + 1));
   double ft[TSGI_FIG_MAX_TIMES];
   if (!xyz || !bars || !strings) {
-    st = fail(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    st = tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
     goto done;
   }
   for (int f = 0; f < n_times; f++) {
@@ -427,22 +413,24 @@ done:
 
 tsg_status tsgi_plot_run(const tsgi_run_plot *req, tsgi_run_plot_result *res, char *err,
                          size_t err_size) {
-  if (!res) return fail(err, err_size, TSG_ERR_ARG, "no result");
+  if (!res) return tsgi_errf(err, err_size, TSG_ERR_ARG, "no result");
   memset(res, 0, sizeof *res);
   if (!req || !req->dir || !req->run || req->run->n_rows < 1 || req->run->n_nodes < 1)
-    return fail(err, err_size, TSG_ERR_ARG, "nothing to plot");
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "nothing to plot");
   const tsgi_trajectory *tr = req->run;
 
   /* nodes */
   int nodes[TSGI_FIG_MAX_NODES], n_sel = 0;
   if (req->n_nodes > TSGI_FIG_MAX_NODES)
-    return fail(err, err_size, TSG_ERR_ARG, "at most %d nodes can be drawn", TSGI_FIG_MAX_NODES);
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "at most %d nodes can be drawn",
+                     TSGI_FIG_MAX_NODES);
   if (req->n_nodes > 0) {
-    if (!req->nodes) return fail(err, err_size, TSG_ERR_ARG, "no node list");
+    if (!req->nodes) return tsgi_errf(err, err_size, TSG_ERR_ARG, "no node list");
     for (int i = 0; i < req->n_nodes; i++) {
       if (req->nodes[i] < 1 || req->nodes[i] > tr->n_nodes)
-        return fail(err, err_size, TSG_ERR_ARG, "node %d does not exist (the run has %d nodes)",
-                    req->nodes[i], tr->n_nodes);
+        return tsgi_errf(err, err_size, TSG_ERR_ARG,
+                         "node %d does not exist (the run has %d nodes)", req->nodes[i],
+                         tr->n_nodes);
       nodes[n_sel++] = req->nodes[i];
     }
   } else if (tr->n_nodes >= 6) {
@@ -465,13 +453,13 @@ tsg_status tsgi_plot_run(const tsgi_run_plot *req, tsgi_run_plot_result *res, ch
   double times[TSGI_FIG_MAX_TIMES];
   int n_times = 0;
   if (req->n_times > TSGI_FIG_MAX_TIMES)
-    return fail(err, err_size, TSG_ERR_ARG, "at most %d time-lapse times", TSGI_FIG_MAX_TIMES);
+    return tsgi_errf(err, err_size, TSG_ERR_ARG, "at most %d time-lapse times", TSGI_FIG_MAX_TIMES);
   if (req->n_times > 0) {
-    if (!req->times) return fail(err, err_size, TSG_ERR_ARG, "no time list");
+    if (!req->times) return tsgi_errf(err, err_size, TSG_ERR_ARG, "no time list");
     for (int i = 0; i < req->n_times; i++) {
       if (!(req->times[i] >= t0 - tol && req->times[i] <= t1 + tol))
-        return fail(err, err_size, TSG_ERR_ARG, "time %g s is outside the run (%.6g s to %.6g s)",
-                    req->times[i], t0, t1);
+        return tsgi_errf(err, err_size, TSG_ERR_ARG,
+                         "time %g s is outside the run (%.6g s to %.6g s)", req->times[i], t0, t1);
       times[n_times++] = req->times[i];
     }
   } else if (t0 <= tol && t1 >= 2.0 - tol) {
@@ -486,11 +474,11 @@ tsg_status tsgi_plot_run(const tsgi_run_plot *req, tsgi_run_plot_result *res, ch
   }
 
   if (req->model && req->model->n_nodes != tr->n_nodes)
-    return fail(err, err_size, TSG_ERR_INPUT, "the model has %d nodes but the run has %d",
-                req->model->n_nodes, tr->n_nodes);
+    return tsgi_errf(err, err_size, TSG_ERR_INPUT, "the model has %d nodes but the run has %d",
+                     req->model->n_nodes, tr->n_nodes);
   if (req->compare && req->compare->n_nodes != tr->n_nodes)
-    return fail(err, err_size, TSG_ERR_INPUT, "the second run has %d nodes but the first %d",
-                req->compare->n_nodes, tr->n_nodes);
+    return tsgi_errf(err, err_size, TSG_ERR_INPUT, "the second run has %d nodes but the first %d",
+                     req->compare->n_nodes, tr->n_nodes);
 
   tsg_status st = draw_nodes(req, res, nodes, n_sel, labels, err, err_size);
   if (!st && req->compare) st = draw_overlays(req, res, nodes, n_sel, labels, err, err_size);
