@@ -5,7 +5,8 @@
 #     with the memory estimate, refused before any allocation (under a memory limit);
 #  2. deep nesting (flow and block) and oversized files or streams: the loader's limits
 #     (depth 64, 64 MiB), exit 2 and the limit's message, also for a flow nesting deep
-#     enough that reading it whole would need gigabytes;
+#     enough that reading it whole would need gigabytes; brackets inside text are not
+#     nesting;
 #  3. output directories and files that cannot be written: reported before the run
 #     starts (exit 2, no summary.json); a disk that fills up while writing
 #     trajectory.csv is reported too (not a silently truncated file and exit 0).
@@ -66,6 +67,11 @@ limited "$bin" check deep-4mib.yaml > /dev/null 2> deep-4mib.err; rc=$?
 ok test $rc -eq 2
 ok grep -q "^deep-4mib.yaml:2:[0-9]*: error: nesting deeper than 64 levels" deep-4mib.err
 ok test $(( $(date +%s) - start )) -le 5
+# brackets that are text (a block scalar, a plain scalar) are not nesting, however many
+{ cat "$pendulum"; printf 'description: |\n  '; head -c 2000 /dev/zero | tr '\0' '['; echo; } > brackets-block.yaml
+"$bin" check brackets-block.yaml > /dev/null 2> brackets-block.err; ok test $? -eq 0
+{ cat "$pendulum"; printf 'description: a'; head -c 2000 /dev/zero | tr '\0' '['; echo; } > brackets-plain.yaml
+"$bin" check brackets-plain.yaml > /dev/null 2> brackets-plain.err; ok test $? -eq 0
 # a file over 64 MiB (sparse: nothing is written) is refused before it is read
 truncate -s 65M huge.yaml
 limited "$bin" check huge.yaml > /dev/null 2> huge.err; ok test $? -eq 2
