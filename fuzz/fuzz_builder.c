@@ -209,9 +209,8 @@ static void op_fluid(state *S, reader *r) {
   FUZZ_STATUS(tsg_model_set_fluid(S->m, &fl));
 }
 
-/* Options: the numbers anything; method and solver out of range only where they go
-   through tsg_model_finalize() (@p allow_invalid), which refuses them: tsg_sim_create()
-   does not check them (finding S2 in docs/reliability.md). */
+/* Options: the numbers anything, method and solver also out of range (@p allow_invalid;
+   both tsg_model_finalize() and tsg_sim_create() must refuse them, finding S2). */
 static void rd_options(reader *r, tsg_sim_options *o, int allow_invalid) {
   unsigned f = rd_u8(r);
   if (f & 1) o->t_end = rd_double(r);
@@ -267,10 +266,7 @@ static void op_query(state *S) {
   int *bn = calloc(2 * (size_t)S->bars + 1, sizeof(int));
   int *sn = calloc(2 * (size_t)S->strings + 1, sizeof(int));
   if (xyz && l0 && bn && sn) {
-    /* finding B1 (docs/reliability.md): with no nodes, tsg_model_get_nodes() calls
-       memcpy(xyz, NULL, 0), undefined behaviour; skipped until model.c is fixed */
-    if (S->nodes > 0 || getenv("TSG_FUZZ_ALL"))
-      FUZZ_ASSERT(FUZZ_STATUS(tsg_model_get_nodes(S->m, xyz)) == TSG_OK);
+    FUZZ_ASSERT(FUZZ_STATUS(tsg_model_get_nodes(S->m, xyz)) == TSG_OK); /* B1: also empty */
     FUZZ_ASSERT(FUZZ_STATUS(tsg_model_get_topology(S->m, bn, sn)) == TSG_OK);
     tsg_status st = FUZZ_STATUS(tsg_model_get_rest_lengths(S->m, l0));
     FUZZ_ASSERT(S->finalized ? st == TSG_OK : st == TSG_ERR_STATE);
@@ -385,7 +381,7 @@ static void op_sim(state *S, reader *r) {
   tsg_sim_options o;
   FUZZ_ASSERT(FUZZ_STATUS(tsg_model_sim_options(S->m, &o)) == TSG_OK);
   unsigned f = rd_u8(r);
-  if (f & 1) rd_options(r, &o, 0);
+  if (f & 1) rd_options(r, &o, 1);
   int use_null = (f & 2) != 0; /* NULL options: the model's own */
   tsg_sim *s = NULL;
   char err[512];

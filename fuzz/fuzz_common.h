@@ -4,7 +4,8 @@
  *
  * Bounds, so that one input stays well under a second even under ASan: at most
  * FUZZ_SIM_MAX_BARS bars are simulated, to at most FUZZ_T_END s, with at most
- * FUZZ_MAX_STEPS integrator steps per tsg_sim_advance() call.
+ * FUZZ_MAX_STEPS integrator steps per tsg_sim_advance() call. The findings referred to
+ * (B1, S1, ...) are listed in docs/reliability.md.
  */
 #ifndef TSG_FUZZ_COMMON_H
 #define TSG_FUZZ_COMMON_H
@@ -85,18 +86,12 @@ static inline void fuzz_path(char *out, size_t size, const char *name) {
 
 /* ---- a short simulation ------------------------------------------------------------- */
 
-/* Clamp options so that a run is short: t_end, output_dt, max_steps and min_step.
-   max_steps alone does not bound a tsg_sim_advance() call (finding S1 in
-   docs/reliability.md: the integrator runs in one-step mode, so the limit applies to
-   each single step); a step floor of t_end / FUZZ_STEPS_PER_T_END does: no simulation
-   here spans more than 3 t_end, so it takes at most 3 FUZZ_STEPS_PER_T_END steps. */
-#define FUZZ_STEPS_PER_T_END 500.0
+/* Clamp options so that a run is short: t_end, output_dt and max_steps, which bounds
+   the steps of each tsg_sim_advance() call (finding S1: it did not, until b085009). */
 static inline void fuzz_bound_options(tsg_sim_options *o) {
   if (o->t_end > FUZZ_T_END) o->t_end = FUZZ_T_END;
   if (o->output_dt > o->t_end) o->output_dt = o->t_end;
   if (o->max_steps > FUZZ_MAX_STEPS) o->max_steps = FUZZ_MAX_STEPS;
-  if (o->t_end > 0 && !(o->min_step >= o->t_end / FUZZ_STEPS_PER_T_END))
-    o->min_step = o->t_end / FUZZ_STEPS_PER_T_END;
 }
 
 /* Query every state function of @p s; buffers sized from @p info. */

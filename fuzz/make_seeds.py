@@ -38,14 +38,14 @@ seeds = {
     "invalid": [NODE, 21, 0, 0, NODE, 23, 0, 0, BAR, 0, 9, 1, 24, FIN, NODE, 2, 2, 2,
                 STRING, 1, 1, 0x1F, 3, 22, 0xFB, 21, 21, FIN, SAVE, 0, QUERY],
     # regressions of fuzz findings (docs/reliability.md): B1, tsg_model_get_nodes() on a
-    # model without nodes (memcpy from NULL; skipped unless TSG_FUZZ_ALL is set)
+    # model without nodes (memcpy from NULL)
     "regress-b1-get-nodes-empty": [QUERY],
     # S3, rest lengths read uninitialised: a controller installed, then accelerations
     # queried before it ever ran (seen by FUZZ_VALGRIND=1 fuzz/run.sh)
     "regress-s3-controller-uninit": [PRISM, 2, 3, FIN, SIM, 0, 1, 8, 0x00, 2, QRY],
 }
 # S1, max_steps does not bound tsg_sim_advance(): BDF after a state change ran for
-# minutes (bounded in the harness by a step floor, fuzz_common.h)
+# minutes
 # B2/S4, a bar of infinite length between finite nodes (-DBL_MAX, 0, -1) and the origin:
 # finalised, simulated "ok" to a non-finite state whose checkpoint does not restore
 raw = {"regress-s1-max-steps": "2d00a80b0c0e0164030101065d0800000000000000c8000f",

@@ -13,8 +13,9 @@
 # Environment: FUZZ_TARGETS (default "fuzz_loader fuzz_builder"), FUZZ_BUILD (build-fuzz),
 # FUZZ_EXTRA (more libFuzzer flags), FUZZ_VALGRIND=1 (then replay the working corpora
 # under valgrind too, for reads of uninitialised memory).
+# shellcheck disable=SC2034 # the per-target variables are read indirectly
 set -uo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/.." || exit 2
 secs=${1:-60}
 case $secs in '' | *[!0-9]*) echo "usage: fuzz/run.sh SECONDS" >&2; exit 2 ;; esac
 build=${FUZZ_BUILD:-build-fuzz}
@@ -48,6 +49,7 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 asan_fuzz_loader=${ASAN_OPTIONS:-$asan}
 asan_fuzz_builder=${ASAN_OPTIONS:-$asan}
 
+# per-target settings (asan_*, seeds_*, flags_*), read through ${!name} below
 common=(-max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1
         -report_slow_units=5)
 seeds_fuzz_loader=(fuzz/corpus/loader examples tests/cli/data tests/bad-input)
