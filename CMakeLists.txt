@@ -20,7 +20,6 @@ include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
-pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_library(SUNDIALS_ARKODE sundials_arkode REQUIRED)
 find_library(SUNDIALS_CVODE sundials_cvode REQUIRED)
 find_library(SUNDIALS_NVEC sundials_nvecserial REQUIRED)
@@ -45,9 +44,9 @@ if(TSG_SANITIZE)
   add_link_options(${TSG_SAN_FLAGS})
 endif()
 
-# ---- the library: every .c under src/ ----
+# ---- the core library: every .c under src/ (it never links PLplot: see plot/) ----
 file(GLOB_RECURSE TSG_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
-set(TSG_PRIVATE_LIBS PkgConfig::FYAML PkgConfig::LAPACKE PkgConfig::PLPLOT
+set(TSG_PRIVATE_LIBS PkgConfig::FYAML PkgConfig::LAPACKE
     ${SUNDIALS_ARKODE} ${SUNDIALS_CVODE} ${SUNDIALS_DENSE} ${SUNDIALS_DENSEMAT} ${SUNDIALS_NVEC}
     ${KLU_LIB} ${AMD_LIB} ${COLAMD_LIB} ${BTF_LIB} ${SSCONFIG_LIB} m)
 if(BLAS_LIB)
@@ -71,13 +70,16 @@ set_target_properties(tsgflow_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVER
 target_compile_definitions(tsgflow_shared PRIVATE TSG_BUILD_SHARED)
 add_library(tsgflow::tsgflow ALIAS tsgflow_shared)
 
+# ---- the plot library libtsgflow-plot (plot/) ----
+add_subdirectory(plot)
+
 # ---- command line ----
 file(GLOB TSG_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
 add_executable(tsgflow ${TSG_CLI_SOURCES})
 target_include_directories(tsgflow PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/cli)
 target_compile_options(tsgflow PRIVATE ${TSG_WARN})
 target_compile_definitions(tsgflow PRIVATE _POSIX_C_SOURCE=200809L)
-target_link_libraries(tsgflow PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS})
+target_link_libraries(tsgflow PRIVATE tsgflow_plot_static tsgflow_static ${TSG_PRIVATE_LIBS})
 
 # ---- install ----
 install(TARGETS tsgflow_static tsgflow_shared EXPORT tsgflowTargets

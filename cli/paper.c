@@ -17,8 +17,7 @@
 #include "io/output.h"
 #include "model/generators.h"
 #include "model/model_impl.h"
-#include "plots/results_csv.h"
-#include "plots/run_figures.h"
+#include "tsgflow_plot.h"
 #include "tsgflow.h"
 
 typedef struct {
@@ -94,28 +93,28 @@ typedef struct {
 
 /* A coordinate of nodes 4-6 as a series: @p force (0..8), or the one with the largest
  * spread when force < 0. Returns its index. */
-static int pick_signal(const tsgi_trajectory *tr, double *s, const char **name, int force) {
+static int pick_signal(const tsg_trajectory *tr, double *s, const char **name, int force) {
   static const char *names[9] = {"x4", "y4", "z4", "x5", "y5", "z5", "x6", "y6", "z6"};
   double best = -1;
   int bi = force >= 0 ? force : 0;
   for (int j = 0; j < 9 && force < 0; j++) {
     double lo = INFINITY, hi = -INFINITY;
     for (int k = 0; k < tr->n_rows; k++) {
-      double v = tsgi_trajectory_pos(tr, k, 4 + j / 3)[j % 3];
+      double v = tsg_trajectory_pos(tr, k, 4 + j / 3)[j % 3];
       lo = fmin(lo, v);
       hi = fmax(hi, v);
     }
     if (hi - lo > best) best = hi - lo, bi = j;
   }
   for (int k = 0; k < tr->n_rows; k++)
-    s[k] = tsgi_trajectory_pos(tr, k, 4 + bi / 3)[bi % 3];
+    s[k] = tsg_trajectory_pos(tr, k, 4 + bi / 3)[bi % 3];
   *name = names[bi];
   return bi;
 }
 
 /* Measures of one run; @p signal forces the coordinate of the period (< 0: choose), so
  * that a pair of runs is compared on the same coordinate. */
-static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double contact, int signal,
+static void measure_run(const tsg_model *m, const tsg_trajectory *tr, double contact, int signal,
                         measures *out) {
   memset(out, 0, sizeof *out);
   const int K = tr->n_rows;
@@ -170,15 +169,15 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
     }
   double x0 = 0, x1 = 0, ztop = 0;
   for (int i = 4; i <= 6; i++) {
-    x0 += tsgi_trajectory_pos(tr, 0, i)[0] / 3;
-    x1 += tsgi_trajectory_pos(tr, K - 1, i)[0] / 3;
-    ztop += tsgi_trajectory_pos(tr, K - 1, i)[2] / 3;
+    x0 += tsg_trajectory_pos(tr, 0, i)[0] / 3;
+    x1 += tsg_trajectory_pos(tr, K - 1, i)[0] / 3;
+    ztop += tsg_trajectory_pos(tr, K - 1, i)[2] / 3;
   }
   out->drift_x = x1 - x0;
   out->settled_top = ztop;
   double low_end = INFINITY;
   for (int i = 1; i <= tr->n_nodes; i++)
-    low_end = fmin(low_end, tsgi_trajectory_pos(tr, K - 1, i)[2]);
+    low_end = fmin(low_end, tsg_trajectory_pos(tr, K - 1, i)[2]);
   out->settled_low = low_end;
   out->rebound = NAN;
   if (contact >= 0) {
@@ -190,7 +189,7 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
       if (tr->t[k] <= contact + 0.05) continue;
       double low = INFINITY;
       for (int i = 1; i <= tr->n_nodes; i++)
-        low = fmin(low, tsgi_trajectory_pos(tr, k, i)[2]);
+        low = fmin(low, tsg_trajectory_pos(tr, k, i)[2]);
       if (low > 0) left = 1;
       if (left) best = fmax(best, low);
     }
@@ -204,14 +203,14 @@ static void measure_run(const tsg_model *m, const tsgi_trajectory *tr, double co
   for (int k = 0; k < K && l0 && ever; k++) {
     for (int b = 0; b < nb; b++) {
       double d[3];
-      v3_sub(tsgi_trajectory_pos(tr, k, m->bars[b].nodes[1]),
-             tsgi_trajectory_pos(tr, k, m->bars[b].nodes[0]), d);
+      v3_sub(tsg_trajectory_pos(tr, k, m->bars[b].nodes[1]),
+             tsg_trajectory_pos(tr, k, m->bars[b].nodes[0]), d);
       out->max_bar_err = fmax(out->max_bar_err, fabs(v3_norm(d) - m->L[b]));
     }
     for (int q = 0; q < ns; q++) {
       double d[3];
-      v3_sub(tsgi_trajectory_pos(tr, k, m->strings[q].nodes[1]),
-             tsgi_trajectory_pos(tr, k, m->strings[q].nodes[0]), d);
+      v3_sub(tsg_trajectory_pos(tr, k, m->strings[q].nodes[1]),
+             tsg_trajectory_pos(tr, k, m->strings[q].nodes[0]), d);
       int slack = v3_norm(d) <= l0[q];
       if (slack) ever[q] = 1;
       if (k == K - 1 && slack && out->n_slack_end < 16) out->slack_end[out->n_slack_end++] = q + 1;
@@ -390,7 +389,7 @@ int cmd_paper(int argc, char **argv) {
   }
   double w_start = cli_wall_now();
   tsg_model *models[NCASES] = {0};
-  tsgi_trajectory traj[NCASES];
+  tsg_trajectory traj[NCASES];
   cli_run_result res[NCASES];
   measures meas[NCASES];
   memset(traj, 0, sizeof traj);
@@ -432,7 +431,7 @@ int cmd_paper(int argc, char **argv) {
       break;
     }
     snprintf(path, sizeof path, "%s/trajectory.csv", sub);
-    if (tsgi_trajectory_read(path, &traj[c], err, sizeof err)) {
+    if (tsg_trajectory_read(path, &traj[c], err, sizeof err)) {
       fprintf(stderr, "tsgflow paper: %s\n", err);
       code = EXIT_INTERNAL;
       break;
@@ -445,7 +444,7 @@ int cmd_paper(int argc, char **argv) {
   if (code == EXIT_OK && plots) {
     for (int c = 0; c < NCASES; c++) {
       snprintf(sub, sizeof sub, "%s/%s", dir, cases[c].name);
-      tsgi_run_plot req;
+      tsg_run_plot req;
       memset(&req, 0, sizeof req);
       req.dir = sub;
       req.run = &traj[c];
@@ -455,8 +454,8 @@ int cmd_paper(int argc, char **argv) {
         req.compare = &traj[cases[c].partner];
         req.label2 = cases[cases[c].partner].label;
       }
-      static tsgi_run_plot_result pr; /* large: keep it off the stack */
-      if (tsgi_plot_run(&req, &pr, err, sizeof err)) {
+      static tsg_run_plot_result pr; /* large: keep it off the stack */
+      if (tsg_plot_run(&req, &pr, err, sizeof err)) {
         fprintf(stderr, "tsgflow paper: figures of %s: %s\n", cases[c].name, err);
         code = EXIT_INTERNAL;
       }
@@ -677,7 +676,7 @@ int cmd_paper(int argc, char **argv) {
     }
   }
   for (int c = 0; c < NCASES; c++) {
-    tsgi_trajectory_free(&traj[c]);
+    tsg_trajectory_free(&traj[c]);
     tsg_model_destroy(&models[c]);
   }
   return code;

@@ -8,9 +8,8 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "plots/results_csv.h"
-#include "plots/run_figures.h"
 #include "tsgflow.h"
+#include "tsgflow_plot.h"
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -46,7 +45,7 @@ static void usage(FILE *f) {
           "one row per output time. A partial last line (a run that failed) is dropped.\n"
           "\n"
           "exit status: 0 ok, 1 internal error, 2 bad arguments or unreadable input\n",
-          TSGI_FIG_MAX_NODES, TSGI_FIG_MAX_TIMES);
+          TSG_FIG_MAX_NODES, TSG_FIG_MAX_TIMES);
 }
 
 static int usage_error(const char *fmt, const char *arg) {
@@ -111,7 +110,7 @@ static int is_dir(const char *path) {
 }
 
 /* Read DIR/trajectory.csv; prints the error and returns an exit status on failure. */
-static int read_run(const char *dir, tsgi_trajectory *tr) {
+static int read_run(const char *dir, tsg_trajectory *tr) {
   if (!is_dir(dir)) {
     fprintf(stderr, "tsgflow plot: %s: %s\n", dir,
             access(dir, F_OK) ? "no such directory" : "not a directory");
@@ -122,7 +121,7 @@ static int read_run(const char *dir, tsgi_trajectory *tr) {
     fprintf(stderr, "tsgflow plot: %s: path too long\n", dir);
     return EXIT_USAGE;
   }
-  tsg_status st = tsgi_trajectory_read(path, tr, err, sizeof err);
+  tsg_status st = tsg_trajectory_read(path, tr, err, sizeof err);
   if (st) {
     fprintf(stderr, "tsgflow plot: %s\n", err);
     return cli_exit_for(st);
@@ -137,8 +136,8 @@ static int read_run(const char *dir, tsgi_trajectory *tr) {
 
 int cmd_plot(int argc, char **argv) {
   const char *dir = NULL, *model_path = NULL, *compare = NULL, *label = NULL, *label2 = NULL;
-  int nodes[TSGI_FIG_MAX_NODES], n_nodes = 0;
-  double times[TSGI_FIG_MAX_TIMES];
+  int nodes[TSG_FIG_MAX_NODES], n_nodes = 0;
+  double times[TSG_FIG_MAX_TIMES];
   int n_times = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -169,12 +168,12 @@ int cmd_plot(int argc, char **argv) {
     }
     if (!*val) return usage_error("%s needs a value", opt);
     if (!strcmp(opt, "--nodes")) {
-      n_nodes = parse_int_list(val, nodes, TSGI_FIG_MAX_NODES);
+      n_nodes = parse_int_list(val, nodes, TSG_FIG_MAX_NODES);
       if (n_nodes < 0)
         return usage_error("--nodes '%s': expected up to 10 comma-separated node numbers >= 1",
                            val);
     } else if (!strcmp(opt, "--times")) {
-      n_times = parse_double_list(val, times, TSGI_FIG_MAX_TIMES);
+      n_times = parse_double_list(val, times, TSG_FIG_MAX_TIMES);
       if (n_times < 0)
         return usage_error("--times '%s': expected up to 6 comma-separated times >= 0 (s)", val);
     } else if (!strcmp(opt, "--model")) {
@@ -191,7 +190,7 @@ int cmd_plot(int argc, char **argv) {
   if (label2 && !compare) return usage_error("%s", "--label2 needs --compare");
 
   int rc = EXIT_OK;
-  tsgi_trajectory run, other;
+  tsg_trajectory run, other;
   memset(&run, 0, sizeof run);
   memset(&other, 0, sizeof other);
   tsg_model *model = NULL;
@@ -239,7 +238,7 @@ int cmd_plot(int argc, char **argv) {
     }
   }
 
-  tsgi_run_plot req;
+  tsg_run_plot req;
   memset(&req, 0, sizeof req);
   req.dir = dir;
   req.run = &run;
@@ -255,9 +254,9 @@ int cmd_plot(int argc, char **argv) {
   req.n_nodes = n_nodes;
   req.times = times;
   req.n_times = n_times;
-  static tsgi_run_plot_result res; /* large (paths): not on the stack */
+  static tsg_run_plot_result res; /* large (paths): not on the stack */
   err[0] = 0;
-  tsg_status st = tsgi_plot_run(&req, &res, err, sizeof err);
+  tsg_status st = tsg_plot_run(&req, &res, err, sizeof err);
   for (int i = 0; i < res.n_written; i++)
     printf("%s\n", res.written[i]);
   fflush(stdout);
@@ -269,7 +268,7 @@ int cmd_plot(int argc, char **argv) {
   }
 done:
   tsg_model_destroy(&model);
-  tsgi_trajectory_free(&run);
-  tsgi_trajectory_free(&other);
+  tsg_trajectory_free(&run);
+  tsg_trajectory_free(&other);
   return rc;
 }

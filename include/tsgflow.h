@@ -284,6 +284,70 @@ TSG_API tsg_status tsg_model_get_rest_lengths(const tsg_model *model, double *l0
 TSG_API tsg_status tsg_model_get_topology(const tsg_model *model, int *bar_nodes,
                                           int *string_nodes);
 
+/* ---- Model inspection (src/model/inspect.c) ---------------------------------------- */
+/* Read back what a model holds, so that clients (the CLI, the plot library, bindings)
+ * need nothing but this header. Item indices are 0-based in the order of addition, as in
+ * tsg_model_error_site(); node numbers inside the returned structs stay 1-based. */
+
+/// Copy bar @p index (0-based) as given into @p out.
+/// @return TSG_OK; TSG_ERR_ARG if a pointer is NULL or @p index is out of range.
+TSG_API tsg_status tsg_model_get_bar(const tsg_model *model, int index, tsg_bar_def *out);
+/// Copy string @p index (0-based) as given into @p out (its rest length as it was given;
+/// tsg_model_get_rest_lengths() has the derived rest lengths).
+/// @return TSG_OK; TSG_ERR_ARG if a pointer is NULL or @p index is out of range.
+TSG_API tsg_status tsg_model_get_string(const tsg_model *model, int index, tsg_string_def *out);
+/// Copy constraint @p index (0-based; the given fix/pin items, not the implicit pins of
+/// shared nodes) into @p out.
+/// @return TSG_OK; TSG_ERR_ARG if a pointer is NULL or @p index is out of range.
+TSG_API tsg_status tsg_model_get_constraint(const tsg_model *model, int index,
+                                            tsg_constraint_def *out);
+/// Gravity (m/s², 3 doubles).
+/// @return TSG_OK; TSG_ERR_ARG if a pointer is NULL.
+TSG_API tsg_status tsg_model_get_gravity(const tsg_model *model, double g[3]);
+/// The ground as set (disabled if none).
+/// @return TSG_OK; TSG_ERR_ARG if a pointer is NULL.
+TSG_API tsg_status tsg_model_get_ground(const tsg_model *model, tsg_ground_def *out);
+/// The fluid as set (disabled if none).
+/// @return TSG_OK; TSG_ERR_ARG if a pointer is NULL.
+TSG_API tsg_status tsg_model_get_fluid(const tsg_model *model, tsg_fluid_def *out);
+/// Per bar of a finalised model: the nominal length (m, from the initial geometry), the
+/// mass mb (kg) and the added mass mA (kg, 0 without fluid; MODEL.md §7 of the project's
+/// model, docs/physics.md). Each array holds one double per bar; any may be NULL.
+/// @return TSG_OK; TSG_ERR_ARG if @p model is NULL; TSG_ERR_STATE if it is not finalised.
+TSG_API tsg_status tsg_model_get_bar_properties(const tsg_model *model, double *length,
+                                                double *mass, double *added_mass);
+/// The forces of a finalised model at rest in its initial geometry (all velocities zero,
+/// t = 0): the tension of each string (N, >= 0; one per string) and, per bar, the largest
+/// unbalanced generalised force at its two ends after the constraint forces (N; the bar's
+/// mass matrix, eq. 66 with the added mass, times the accelerations at rest) and the
+/// largest acceleration of its ends (m/s²). Zero residuals mean static equilibrium. Any
+/// array may be NULL.
+/// @return TSG_OK; TSG_ERR_ARG if @p model is NULL; TSG_ERR_STATE if it is not finalised;
+/// TSG_ERR_SINGULAR if the constrained equations are singular (constraints redundant
+/// with the bar lengths); TSG_ERR_NOMEM.
+TSG_API tsg_status tsg_model_rest_forces(const tsg_model *model, double *tension,
+                                         double *bar_residual, double *bar_acceleration);
+
+/* ---- Loading with overrides (src/io/overrides.c, H8) -------------------------------- */
+/* Parameter overrides `PATH=VALUE` (the `--set` of `tsgflow run`, the sweeps, Python's
+ * Model.set; docs/model-format.md "Overrides"): PATH is keys separated by '.', a list
+ * item by its number counted from 1, or '*' for every item (fluid.velocity,
+ * strings.*.stiffness, bars.2.mass, simulation.t_end); VALUE is YAML flow text ([1, 0, 0],
+ * 1e5, dp45, {density: 1000}). Each override replaces (or adds) that value in the model's
+ * YAML before it is checked, so it is validated exactly as the file with the same
+ * messages; an error in or caused by an override reads "--set PATH=VALUE: error: ...". */
+
+/// Load a model from the file @p path, or from @p text (@p text_len bytes; then @p path,
+/// which may be NULL, only names the text in messages), with @p n_overrides overrides
+/// applied in order (a later one wins), and finalise it. On failure *out is NULL and
+/// @p err (may be NULL) receives one line "FILE:LINE:COL: error: ..." or
+/// "--set PATH=VALUE: error: ...".
+/// @return TSG_OK; TSG_ERR_INPUT (also for a bad override); TSG_ERR_IO; TSG_ERR_ARG;
+/// TSG_ERR_TOO_LARGE; TSG_ERR_NOMEM.
+TSG_API tsg_status tsg_model_load_ex(const char *path, const char *text, size_t text_len,
+                                     const char *const *overrides, int n_overrides,
+                                     tsg_model **out, char *err, size_t err_size);
+
 /* ------------------------------------------------------------------------------------ */
 /* Simulation                                                                           */
 /* ------------------------------------------------------------------------------------ */

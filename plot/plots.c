@@ -1,7 +1,6 @@
 /* PNG figures with PLplot (pngcairo): stacked time-series panels, log-scale errors and
- * time-lapse 3D views of a structure. See plots.h for the design note. */
-#include "plots/plots.h"
-#include "core/errbuf.h"
+ * time-lapse 3D views of a structure. See tsgflow_plot.h for the design note. */
+#include "plot_impl.h"
 
 #include <errno.h>
 #include <math.h>
@@ -10,8 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include "core/vec3.h"
 
 /* ---- colours ------------------------------------------------------------------------ */
 
@@ -22,8 +19,8 @@ enum {
   COL_GRID = 2,
   COL_GREY = 3,
   COL_GROUND = 4,
-  COL_CURVE0 = 5, /* .. COL_CURVE0 + TSGI_PLOT_NCOLORS - 1 */
-  COL_FLOW = COL_CURVE0 + TSGI_PLOT_NCOLORS,
+  COL_CURVE0 = 5, /* .. COL_CURVE0 + TSG_PLOT_NCOLORS - 1 */
+  COL_FLOW = COL_CURVE0 + TSG_PLOT_NCOLORS,
   COL_STRING = COL_CURVE0 + 3, /* the red of the curve colours */
   NCOL = COL_FLOW + 1
 };
@@ -48,9 +45,9 @@ static const PLINT palette[NCOL][3] = {
 };
 
 static PLINT curve_colour(int c) {
-  if (c == TSGI_PLOT_INK) return COL_INK;
-  int k = c % TSGI_PLOT_NCOLORS;
-  if (k < 0) k += TSGI_PLOT_NCOLORS;
+  if (c == TSG_PLOT_INK) return COL_INK;
+  int k = c % TSG_PLOT_NCOLORS;
+  if (k < 0) k += TSG_PLOT_NCOLORS;
   return COL_CURVE0 + k;
 }
 
@@ -59,6 +56,16 @@ enum { STYLE_SOLID = 1, STYLE_DASHED = 3 };
 #define AXIS_WIDTH 1.0
 
 /* ---- errors ------------------------------------------------------------------------- */
+
+tsg_status tsgp_errf(char *err, size_t err_size, tsg_status st, const char *fmt, ...) {
+  if (err && err_size) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, err_size, fmt, ap);
+    va_end(ap);
+  }
+  return st;
+}
 
 /* ---- one PLplot session per figure -------------------------------------------------- */
 
@@ -91,9 +98,9 @@ static tsg_status session_begin(session *s, const char *path, int width, int hei
   s->width = width;
   s->height = height;
   if (!have_pngcairo())
-    return tsgi_errf(err, err_size, TSG_ERR_IO, "PLplot's pngcairo driver is not available");
+    return tsgp_errf(err, err_size, TSG_ERR_IO, "PLplot's pngcairo driver is not available");
   FILE *f = fopen(path, "wb");
-  if (!f) return tsgi_errf(err, err_size, TSG_ERR_IO, "cannot write %s: %s", path, strerror(errno));
+  if (!f) return tsgp_errf(err, err_size, TSG_ERR_IO, "cannot write %s: %s", path, strerror(errno));
   plgstrm(&s->prev_stream);
   PLINT strm;
   plmkstrm(&strm);
@@ -113,7 +120,7 @@ static tsg_status session_begin(session *s, const char *path, int width, int hei
   if (s->errcode) {
     plend1();
     plsstrm(s->prev_stream);
-    return tsgi_errf(err, err_size, TSG_ERR_IO, "PLplot: %s", s->errmsg);
+    return tsgp_errf(err, err_size, TSG_ERR_IO, "PLplot: %s", s->errmsg);
   }
   pladv(0);
   plfont(1);
@@ -135,7 +142,7 @@ static tsg_status session_end(session *s, const char *path, char *err, size_t er
     const char *m = s->errmsg;
     while (*m == '\n')
       m++;
-    return tsgi_errf(err, err_size, TSG_ERR_IO, "PLplot: %s", m);
+    return tsgp_errf(err, err_size, TSG_ERR_IO, "PLplot: %s", m);
   }
   static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   unsigned char head[8];
@@ -143,7 +150,7 @@ static tsg_status session_end(session *s, const char *path, char *err, size_t er
   size_t got = f ? fread(head, 1, sizeof head, f) : 0;
   if (f) fclose(f);
   if (got != sizeof head || memcmp(head, sig, sizeof sig))
-    return tsgi_errf(err, err_size, TSG_ERR_IO, "%s: PLplot did not write a PNG file", path);
+    return tsgp_errf(err, err_size, TSG_ERR_IO, "%s: PLplot did not write a PNG file", path);
   return TSG_OK;
 }
 
@@ -194,12 +201,12 @@ static double text_px(const char *s, double scale) {
 
 static double log_value(double y) {
   if (!isfinite(y) && !(y > 0)) return NAN; /* NaN, -inf */
-  if (y < TSGI_PLOT_LOG_FLOOR) y = TSGI_PLOT_LOG_FLOOR;
+  if (y < TSG_PLOT_LOG_FLOOR) y = TSG_PLOT_LOG_FLOOR;
   return log10(y);
 }
 
 /* Draw a curve as polylines between non-finite values. */
-static tsg_status draw_curve(const tsgi_curve *c, int log_y) {
+static tsg_status draw_curve(const tsg_curve *c, int log_y) {
   PLFLT *x = malloc(sizeof(PLFLT) * (size_t)c->n), *y = malloc(sizeof(PLFLT) * (size_t)c->n);
   if (!x || !y) {
     free(x);
@@ -238,7 +245,7 @@ static int finite_range(const double *v, int n, int log_y, double *lo, double *h
   return any;
 }
 
-static void panel_y_range(const tsgi_panel *p, double *lo, double *hi) {
+static void panel_y_range(const tsg_panel *p, double *lo, double *hi) {
   int any = 0;
   for (int c = 0; c < p->n_curves; c++) {
     double a = 0, b = 0;
@@ -270,7 +277,7 @@ static void panel_y_range(const tsgi_panel *p, double *lo, double *hi) {
 }
 
 /* The entries a panel's legend shows: its own list, or its curves. */
-static const tsgi_curve *legend_entries(const tsgi_panel *p, int *n) {
+static const tsg_curve *legend_entries(const tsg_panel *p, int *n) {
   if (p->legend && p->n_legend > 0) {
     *n = p->n_legend;
     return p->legend;
@@ -279,26 +286,26 @@ static const tsgi_curve *legend_entries(const tsgi_panel *p, int *n) {
   return p->curves;
 }
 
-static int labelled(const tsgi_curve *c) {
+static int labelled(const tsg_curve *c) {
   return c->label && c->label[0];
 }
 
 /* Are the legends of two panels the same (then the second shows none)? */
-static int same_legend(const tsgi_panel *a, const tsgi_panel *b) {
+static int same_legend(const tsg_panel *a, const tsg_panel *b) {
   int na, nb;
-  const tsgi_curve *ea = legend_entries(a, &na), *eb = legend_entries(b, &nb);
+  const tsg_curve *ea = legend_entries(a, &na), *eb = legend_entries(b, &nb);
   if (na != nb) return 0;
   for (int c = 0; c < na; c++) {
-    const tsgi_curve *x = &ea[c], *y = &eb[c];
+    const tsg_curve *x = &ea[c], *y = &eb[c];
     const char *lx = x->label ? x->label : "", *ly = y->label ? y->label : "";
     if (strcmp(lx, ly) || x->color != y->color || !x->dashed != !y->dashed) return 0;
   }
   return 1;
 }
 
-static int panel_has_legend(const tsgi_panel *p) {
+static int panel_has_legend(const tsg_panel *p) {
   int n;
-  const tsgi_curve *e = legend_entries(p, &n);
+  const tsg_curve *e = legend_entries(p, &n);
   for (int c = 0; c < n; c++)
     if (labelled(&e[c])) return 1;
   return 0;
@@ -308,11 +315,11 @@ static int panel_has_legend(const tsgi_panel *p) {
 #define LEGEND_SAMPLE_CH 2.4 /* length of the line samples, character heights */
 
 /* Width in pixels of a panel's legend box (estimated). */
-static double legend_px(const tsgi_panel *p) {
+static double legend_px(const tsg_panel *p) {
   int n, shown = 0;
-  const tsgi_curve *e = legend_entries(p, &n);
+  const tsg_curve *e = legend_entries(p, &n);
   double w = 0;
-  for (int c = 0; c < n && shown < TSGI_PLOT_MAX_LEGEND; c++)
+  for (int c = 0; c < n && shown < TSG_PLOT_MAX_LEGEND; c++)
     if (labelled(&e[c])) {
       w = fmax(w, text_px(e[c].label, LEGEND_SCALE));
       shown++;
@@ -322,19 +329,19 @@ static double legend_px(const tsgi_panel *p) {
 }
 
 /* Legend outside the viewport, on its right, vertically centred. */
-static void draw_legend(const tsgi_panel *p, double vp_width_px) {
-  enum { MAXL = TSGI_PLOT_MAX_LEGEND };
+static void draw_legend(const tsg_panel *p, double vp_width_px) {
+  enum { MAXL = TSG_PLOT_MAX_LEGEND };
   PLINT opt[MAXL], tcol[MAXL], lcol[MAXL], lsty[MAXL];
   PLFLT lwid[MAXL];
   const char *text[MAXL];
   char more[64];
   int n = 0, count = 0, ne;
-  const tsgi_curve *e = legend_entries(p, &ne);
+  const tsg_curve *e = legend_entries(p, &ne);
   for (int c = 0; c < ne; c++)
     count += labelled(&e[c]);
   const int shown = count > MAXL ? MAXL - 1 : count;
   for (int c = 0; c < ne && n < shown; c++) {
-    const tsgi_curve *cv = &e[c];
+    const tsg_curve *cv = &e[c];
     if (!labelled(cv)) continue;
     opt[n] = PL_LEGEND_LINE;
     tcol[n] = COL_INK;
@@ -372,23 +379,23 @@ static void decade_label(PLINT axis, PLFLT value, char *label, PLINT length, PLP
   snprintf(label, (size_t)length, "10#u%d#d", (int)lround(value));
 }
 
-static tsg_status check_curve(const tsgi_curve *c, char *err, size_t err_size) {
+static tsg_status check_curve(const tsg_curve *c, char *err, size_t err_size) {
   if (!c->t || !c->y || c->n < 1)
-    return tsgi_errf(err, err_size, TSG_ERR_ARG, "a curve has no points");
+    return tsgp_errf(err, err_size, TSG_ERR_ARG, "a curve has no points");
   return TSG_OK;
 }
 
-tsg_status tsgi_plot_figure(const char *path, const tsgi_figure *fig, char *err, size_t err_size) {
+tsg_status tsg_plot_figure(const char *path, const tsg_figure *fig, char *err, size_t err_size) {
   if (!path || !fig || !fig->panels || fig->n_panels < 1 || fig->n_panels > 8)
-    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid figure");
+    return tsgp_errf(err, err_size, TSG_ERR_ARG, "invalid figure");
   const int width = fig->width > 0 ? fig->width : 1200;
   const int height = fig->height > 0 ? fig->height : 900;
   double tlo = 0, thi = 0, legend_w = 0;
   int any_t = 0;
   for (int p = 0; p < fig->n_panels; p++) {
-    const tsgi_panel *pan = &fig->panels[p];
+    const tsg_panel *pan = &fig->panels[p];
     if (!pan->curves || pan->n_curves < 1)
-      return tsgi_errf(err, err_size, TSG_ERR_ARG, "panel %d has no curves", p + 1);
+      return tsgp_errf(err, err_size, TSG_ERR_ARG, "panel %d has no curves", p + 1);
     for (int c = 0; c < pan->n_curves; c++) {
       tsg_status st = check_curve(&pan->curves[c], err, err_size);
       if (st) return st;
@@ -418,7 +425,7 @@ tsg_status tsgi_plot_figure(const char *path, const tsgi_figure *fig, char *err,
   const double gap = fig->n_panels > 1 ? CH(1.9) / height : 0.0;
   const double ph = (top - bottom - gap * (fig->n_panels - 1)) / fig->n_panels;
   for (int p = 0; p < fig->n_panels && !st; p++) {
-    const tsgi_panel *pan = &fig->panels[p];
+    const tsg_panel *pan = &fig->panels[p];
     const double y1 = top - p * (ph + gap), y0 = y1 - ph;
     double ylo = 0, yhi = 1;
     panel_y_range(pan, &ylo, &yhi);
@@ -435,7 +442,7 @@ tsg_status tsgi_plot_figure(const char *path, const tsgi_figure *fig, char *err,
                        : "g",
           wide_log ? ceil((yhi - ylo) / 9.0) : 0.0, 0);
     for (int c = 0; c < pan->n_curves && !st; c++) {
-      const tsgi_curve *cv = &pan->curves[c];
+      const tsg_curve *cv = &pan->curves[c];
       plcol0(curve_colour(cv->color));
       pllsty(cv->dashed ? STYLE_DASHED : STYLE_SOLID);
       plwidth(CURVE_WIDTH);
@@ -465,24 +472,23 @@ tsg_status tsgi_plot_figure(const char *path, const tsgi_figure *fig, char *err,
   }
   if (!st) page_title(fig->title, fig->subtitle, 0.5 * (left + right), width, height);
   tsg_status st_end = session_end(&s, path, err, err_size);
-  if (st) return tsgi_errf(err, err_size, st, "%s", tsg_status_string(st));
+  if (st) return tsgp_errf(err, err_size, st, "%s", tsg_status_string(st));
   return st_end;
 }
 
 /* ---- convenience front-ends -------------------------------------------------------- */
 
-tsg_status tsgi_plot_series(const char *path, const char *title, const char *const *ylabels,
-                            int n_panels, const double *t, int n_t, int n_series,
-                            const double *data, const char *const *labels, char *err,
-                            size_t err_size) {
+tsg_status tsg_plot_series(const char *path, const char *title, const char *const *ylabels,
+                           int n_panels, const double *t, int n_t, int n_series, const double *data,
+                           const char *const *labels, char *err, size_t err_size) {
   if (!path || !t || !data || n_t < 1 || n_series < 1 || n_panels < 1 || n_panels > 8)
-    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid series");
-  tsgi_curve *curves = calloc((size_t)n_panels * (size_t)n_series, sizeof *curves);
-  tsgi_panel panels[8];
-  if (!curves) return tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    return tsgp_errf(err, err_size, TSG_ERR_ARG, "invalid series");
+  tsg_curve *curves = calloc((size_t)n_panels * (size_t)n_series, sizeof *curves);
+  tsg_panel panels[8];
+  if (!curves) return tsgp_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
   for (int p = 0; p < n_panels; p++) {
     for (int s = 0; s < n_series; s++) {
-      tsgi_curve *c = &curves[p * n_series + s];
+      tsg_curve *c = &curves[p * n_series + s];
       c->label = labels ? labels[s] : NULL;
       c->t = t;
       c->y = data + ((size_t)s * (size_t)n_panels + (size_t)p) * (size_t)n_t;
@@ -496,25 +502,25 @@ tsg_status tsgi_plot_series(const char *path, const char *title, const char *con
     panels[p].legend = NULL;
     panels[p].n_legend = 0;
   }
-  tsgi_figure fig = {title, NULL, NULL, panels, n_panels, 0, 0};
-  tsg_status st = tsgi_plot_figure(path, &fig, err, err_size);
+  tsg_figure fig = {title, NULL, NULL, panels, n_panels, 0, 0};
+  tsg_status st = tsg_plot_figure(path, &fig, err, err_size);
   free(curves);
   return st;
 }
 
-tsg_status tsgi_plot_series_overlay(const char *path, const tsgi_overlay *ov, char *err,
-                                    size_t err_size) {
+tsg_status tsg_plot_series_overlay(const char *path, const tsg_overlay *ov, char *err,
+                                   size_t err_size) {
   if (!path || !ov || !ov->t_a || !ov->t_b || !ov->data_a || !ov->data_b || ov->n_a < 1 ||
       ov->n_b < 1 || ov->n_series < 1 || ov->n_panels < 1 || ov->n_panels > 8)
-    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid overlay");
+    return tsgp_errf(err, err_size, TSG_ERR_ARG, "invalid overlay");
   const int ns = ov->n_series, np = ov->n_panels;
-  tsgi_curve *curves = calloc((size_t)np * (size_t)ns * 2, sizeof *curves);
-  tsgi_curve *legend = calloc((size_t)ns + 2, sizeof *legend);
-  tsgi_panel panels[8];
+  tsg_curve *curves = calloc((size_t)np * (size_t)ns * 2, sizeof *curves);
+  tsg_curve *legend = calloc((size_t)ns + 2, sizeof *legend);
+  tsg_panel panels[8];
   if (!curves || !legend) {
     free(curves);
     free(legend);
-    return tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    return tsgp_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
   }
   const char *ra = ov->run_a ? ov->run_a : "A", *rb = ov->run_b ? ov->run_b : "B";
   /* the legend: one colour per series, then the line style of each run */
@@ -523,14 +529,14 @@ tsg_status tsgi_plot_series_overlay(const char *path, const tsgi_overlay *ov, ch
     legend[s].color = s;
   }
   legend[ns].label = ra;
-  legend[ns].color = TSGI_PLOT_INK;
+  legend[ns].color = TSG_PLOT_INK;
   legend[ns + 1].label = rb;
-  legend[ns + 1].color = TSGI_PLOT_INK;
+  legend[ns + 1].color = TSG_PLOT_INK;
   legend[ns + 1].dashed = 1;
   for (int p = 0; p < np; p++) {
     for (int s = 0; s < ns; s++) {
       for (int r = 0; r < 2; r++) {
-        tsgi_curve *c = &curves[(p * ns + s) * 2 + r];
+        tsg_curve *c = &curves[(p * ns + s) * 2 + r];
         const size_t off = ((size_t)s * (size_t)np + (size_t)p);
         c->t = r ? ov->t_b : ov->t_a;
         c->n = r ? ov->n_b : ov->n_a;
@@ -548,20 +554,20 @@ tsg_status tsgi_plot_series_overlay(const char *path, const tsgi_overlay *ov, ch
   }
   char sub[256];
   snprintf(sub, sizeof sub, "solid: %s;  dashed: %s", ra, rb);
-  tsgi_figure fig = {ov->title, sub, NULL, panels, np, 0, 0};
-  tsg_status st = tsgi_plot_figure(path, &fig, err, err_size);
+  tsg_figure fig = {ov->title, sub, NULL, panels, np, 0, 0};
+  tsg_status st = tsg_plot_figure(path, &fig, err, err_size);
   free(curves);
   free(legend);
   return st;
 }
 
-tsg_status tsgi_plot_log_series(const char *path, const char *title, const char *ylabel,
-                                const double *t, int n_t, int n_series, const double *data,
-                                const char *const *labels, char *err, size_t err_size) {
+tsg_status tsg_plot_log_series(const char *path, const char *title, const char *ylabel,
+                               const double *t, int n_t, int n_series, const double *data,
+                               const char *const *labels, char *err, size_t err_size) {
   if (!path || !t || !data || n_t < 1 || n_series < 1)
-    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid series");
-  tsgi_curve *curves = calloc((size_t)n_series, sizeof *curves);
-  if (!curves) return tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    return tsgp_errf(err, err_size, TSG_ERR_ARG, "invalid series");
+  tsg_curve *curves = calloc((size_t)n_series, sizeof *curves);
+  if (!curves) return tsgp_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
   for (int s = 0; s < n_series; s++) {
     curves[s].label = labels ? labels[s] : NULL;
     curves[s].t = t;
@@ -569,12 +575,12 @@ tsg_status tsgi_plot_log_series(const char *path, const char *title, const char 
     curves[s].n = n_t;
     curves[s].color = s;
   }
-  tsgi_panel panel = {ylabel, curves, n_series, 1, NULL, 0};
+  tsg_panel panel = {ylabel, curves, n_series, 1, NULL, 0};
   char sub[128];
   snprintf(sub, sizeof sub, "logarithmic scale; values below %.0e are drawn at %.0e",
-           TSGI_PLOT_LOG_FLOOR, TSGI_PLOT_LOG_FLOOR);
-  tsgi_figure fig = {title, sub, NULL, &panel, 1, 0, 0};
-  tsg_status st = tsgi_plot_figure(path, &fig, err, err_size);
+           TSG_PLOT_LOG_FLOOR, TSG_PLOT_LOG_FLOOR);
+  tsg_figure fig = {title, sub, NULL, &panel, 1, 0, 0};
+  tsg_status st = tsg_plot_figure(path, &fig, err, err_size);
   free(curves);
   return st;
 }
@@ -624,26 +630,26 @@ static void format_velocity(char *buf, size_t n, const double u[3]) {
     snprintf(buf, n, "u = (%.3g, %.3g, %.3g) m/s", u[0], u[1], u[2]);
 }
 
-static tsg_status check_views(const tsgi_structure_views *v, char *err, size_t err_size) {
+static tsg_status check_views(const tsg_structure_views *v, char *err, size_t err_size) {
   if (!v || v->n_nodes < 1 || v->n_frames < 1 || v->n_frames > 6 || !v->times || !v->xyz)
-    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid structure views");
+    return tsgp_errf(err, err_size, TSG_ERR_ARG, "invalid structure views");
   if ((v->n_bars > 0 && !v->bar_nodes) || (v->n_strings > 0 && !v->string_nodes) || v->n_bars < 0 ||
       v->n_strings < 0)
-    return tsgi_errf(err, err_size, TSG_ERR_ARG, "invalid structure topology");
+    return tsgp_errf(err, err_size, TSG_ERR_ARG, "invalid structure topology");
   for (int i = 0; i < 2 * v->n_bars; i++)
     if (v->bar_nodes[i] < 1 || v->bar_nodes[i] > v->n_nodes)
-      return tsgi_errf(err, err_size, TSG_ERR_ARG, "bar %d: node %d out of range 1..%d", i / 2 + 1,
+      return tsgp_errf(err, err_size, TSG_ERR_ARG, "bar %d: node %d out of range 1..%d", i / 2 + 1,
                        v->bar_nodes[i], v->n_nodes);
   for (int i = 0; i < 2 * v->n_strings; i++)
     if (v->string_nodes[i] < 1 || v->string_nodes[i] > v->n_nodes)
-      return tsgi_errf(err, err_size, TSG_ERR_ARG, "string %d: node %d out of range 1..%d",
+      return tsgp_errf(err, err_size, TSG_ERR_ARG, "string %d: node %d out of range 1..%d",
                        i / 2 + 1, v->string_nodes[i], v->n_nodes);
   return TSG_OK;
 }
 
 /* Axes ranges common to all frames: the data with a margin, the ground, room for the
  * flow arrow on top; equal scales on the three axes. */
-static void views_box(const tsgi_structure_views *v, view3d *b) {
+static void views_box(const tsg_structure_views *v, view3d *b) {
   int any = 0;
   for (size_t k = 0; k < (size_t)v->n_frames * (size_t)v->n_nodes; k++) {
     const double *p = v->xyz + 3 * k;
@@ -807,9 +813,9 @@ static double key_entry(double x, double y, int colour, double line_width, int b
   return x + sample + (CH(0.33) + text_px(text, 0.9) + CH(1.7)) / page_width;
 }
 
-tsg_status tsgi_plot_structure_3d(const char *path, const char *title,
-                                  const tsgi_structure_views *v, char *err, size_t err_size) {
-  if (!path) return tsgi_errf(err, err_size, TSG_ERR_ARG, "no output path");
+tsg_status tsg_plot_structure_3d(const char *path, const char *title, const tsg_structure_views *v,
+                                 char *err, size_t err_size) {
+  if (!path) return tsgp_errf(err, err_size, TSG_ERR_ARG, "no output path");
   tsg_status st = check_views(v, err, err_size);
   if (st) return st;
   view3d b;

@@ -1,6 +1,5 @@
-/* Reader of trajectory.csv (see results_csv.h for the contract). */
-#include "plots/results_csv.h"
-#include "core/errbuf.h"
+/* Reader of trajectory.csv (see tsgflow_plot.h for the contract). */
+#include "plot_impl.h"
 
 #include <errno.h>
 #include <math.h>
@@ -9,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void tsgi_trajectory_free(tsgi_trajectory *tr) {
+void tsg_trajectory_free(tsg_trajectory *tr) {
   if (!tr) return;
   free(tr->t);
   free(tr->pos);
@@ -55,11 +54,11 @@ static tsg_status read_header(const char *path, char *line, int *n_nodes, char *
                               size_t err_size) {
   const size_t cols = count_fields(line);
   if (cols < 7 || (cols - 1) % 6 != 0)
-    return tsgi_errf(err, err_size, TSG_ERR_INPUT,
+    return tsgp_errf(err, err_size, TSG_ERR_INPUT,
                      "%s:1: header has %zu columns; expected t and 6 per node (1 + 6n)", path,
                      cols);
   if (cols > 1 + 6 * (size_t)10000000)
-    return tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:1: too many columns", path);
+    return tsgp_errf(err, err_size, TSG_ERR_INPUT, "%s:1: too many columns", path);
   const int n = (int)((cols - 1) / 6);
   char *save = NULL, want[48];
   int c = 0;
@@ -71,11 +70,11 @@ static tsg_status read_header(const char *path, char *line, int *n_nodes, char *
       tok[--l] = 0;
     column_name(c, n, want, sizeof want);
     if (strcmp(tok, want))
-      return tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:1: column %d is '%.40s', expected '%s'",
+      return tsgp_errf(err, err_size, TSG_ERR_INPUT, "%s:1: column %d is '%.40s', expected '%s'",
                        path, c + 1, tok, want);
   }
   if (c != (int)cols) /* empty fields: strtok skipped them */
-    return tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:1: empty column name in the header", path);
+    return tsgp_errf(err, err_size, TSG_ERR_INPUT, "%s:1: empty column name in the header", path);
   *n_nodes = n;
   return TSG_OK;
 }
@@ -110,7 +109,7 @@ static size_t parse_row(char *line, double *v, size_t cols, size_t *n_fields, lo
   return k;
 }
 
-static int grow(tsgi_trajectory *tr, int *cap, size_t per_row) {
+static int grow(tsg_trajectory *tr, int *cap, size_t per_row) {
   if (tr->n_rows < *cap) return 1;
   const int nc = *cap ? 2 * *cap : 256;
   double *t = realloc(tr->t, sizeof(double) * (size_t)nc);
@@ -126,12 +125,11 @@ static int grow(tsgi_trajectory *tr, int *cap, size_t per_row) {
   return 1;
 }
 
-tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *err,
-                                size_t err_size) {
-  if (!path || !out) return tsgi_errf(err, err_size, TSG_ERR_ARG, "no file or no output");
+tsg_status tsg_trajectory_read(const char *path, tsg_trajectory *out, char *err, size_t err_size) {
+  if (!path || !out) return tsgp_errf(err, err_size, TSG_ERR_ARG, "no file or no output");
   memset(out, 0, sizeof *out);
   FILE *f = fopen(path, "r");
-  if (!f) return tsgi_errf(err, err_size, TSG_ERR_IO, "cannot read %s: %s", path, strerror(errno));
+  if (!f) return tsgp_errf(err, err_size, TSG_ERR_IO, "cannot read %s: %s", path, strerror(errno));
 
   tsg_status st = TSG_OK;
   char *line = NULL, *next = NULL;
@@ -140,7 +138,7 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
   ssize_t len = getline(&line, &cap_line, f);
   long lineno = 1;
   if (len < 0) {
-    st = tsgi_errf(err, err_size, ferror(f) ? TSG_ERR_IO : TSG_ERR_INPUT, "%s: %s", path,
+    st = tsgp_errf(err, err_size, ferror(f) ? TSG_ERR_IO : TSG_ERR_INPUT, "%s: %s", path,
                    ferror(f) ? strerror(errno) : "empty file");
     goto done;
   }
@@ -151,7 +149,7 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
   const size_t per_row = 3 * (size_t)out->n_nodes, cols = 1 + 2 * per_row;
   row = malloc(sizeof(double) * cols);
   if (!row) {
-    st = tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    st = tsgp_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
     goto done;
   }
   int cap = 0;
@@ -172,7 +170,7 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
         break;
       }
       if (nf != cols) {
-        st = tsgi_errf(err, err_size, TSG_ERR_INPUT,
+        st = tsgp_errf(err, err_size, TSG_ERR_INPUT,
                        "%s:%ld: %zu fields, expected %zu (t and %d nodes)", path, lineno, nf, cols,
                        out->n_nodes);
         goto done;
@@ -180,22 +178,22 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
       if (bad >= 0) {
         char name[48];
         column_name((int)bad, out->n_nodes, name, sizeof name);
-        st = tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: field %ld (%s) is not a number", path,
+        st = tsgp_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: field %ld (%s) is not a number", path,
                        lineno, bad + 1, name);
         goto done;
       }
       if (!isfinite(row[0])) {
-        st = tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: time is not finite", path, lineno);
+        st = tsgp_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: time is not finite", path, lineno);
         goto done;
       }
       if (out->n_rows > 0 && row[0] < out->t[out->n_rows - 1]) {
         st =
-            tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: time %.17g goes back (previous %.17g)",
+            tsgp_errf(err, err_size, TSG_ERR_INPUT, "%s:%ld: time %.17g goes back (previous %.17g)",
                       path, lineno, row[0], out->t[out->n_rows - 1]);
         goto done;
       }
       if (!grow(out, &cap, per_row)) {
-        st = tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
+        st = tsgp_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
         goto done;
       }
       out->t[out->n_rows] = row[0];
@@ -214,16 +212,16 @@ tsg_status tsgi_trajectory_read(const char *path, tsgi_trajectory *out, char *er
     len = next_len;
   }
   if (ferror(f)) {
-    st = tsgi_errf(err, err_size, TSG_ERR_IO, "%s: read error: %s", path, strerror(errno));
+    st = tsgp_errf(err, err_size, TSG_ERR_IO, "%s: read error: %s", path, strerror(errno));
     goto done;
   }
   if (out->n_rows == 0)
-    st = tsgi_errf(err, err_size, TSG_ERR_INPUT, "%s: no complete data row after the header", path);
+    st = tsgp_errf(err, err_size, TSG_ERR_INPUT, "%s: no complete data row after the header", path);
 done:
   free(line);
   free(next);
   free(row);
   fclose(f);
-  if (st) tsgi_trajectory_free(out);
+  if (st) tsg_trajectory_free(out);
   return st;
 }

@@ -12,11 +12,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "plots/plots.h"
-#include "plots/results_csv.h"
-#include "plots/run_figures.h"
 #include "tsg_test.h"
 #include "tsgflow.h"
+#include "tsgflow_plot.h"
 
 #define PI 3.14159265358979323846
 #define OMEGA 0.7 /* rad/s, rotation about the vertical axis through the prism's centre */
@@ -118,7 +116,7 @@ enum { ROTATE, VIBRATE, FALL };
 
 /* Write DIR/trajectory.csv as `tsgflow run` does (%.17g); keep the values in *ref. */
 static int write_motion(const char *dir, const tsg_model *m, int motion, double omega,
-                        tsgi_trajectory *ref) {
+                        tsg_trajectory *ref) {
   mkdir(dir, 0777);
   char path[512];
   snprintf(path, sizeof path, "%s/trajectory.csv", dir);
@@ -159,7 +157,7 @@ static int write_motion(const char *dir, const tsg_model *m, int motion, double 
   return fclose(f);
 }
 
-static int write_run(const char *dir, const tsg_model *m, double omega, tsgi_trajectory *ref) {
+static int write_run(const char *dir, const tsg_model *m, double omega, tsg_trajectory *ref) {
   return write_motion(dir, m, ROTATE, omega, ref);
 }
 
@@ -202,19 +200,19 @@ static void test_csv_roundtrip(void) {
   tsg_model *m = prism(1, 1);
   CHECK(m != NULL);
   if (!m) return;
-  tsgi_trajectory ref, tr;
+  tsg_trajectory ref, tr;
   CHECK(write_run("prism_run", m, OMEGA, &ref) == 0);
   char err[512] = "";
-  CHECK_OK(tsgi_trajectory_read("prism_run/trajectory.csv", &tr, err, sizeof err));
+  CHECK_OK(tsg_trajectory_read("prism_run/trajectory.csv", &tr, err, sizeof err));
   CHECK(tr.n_nodes == 6 && tr.n_rows == NROWS && !tr.truncated && !tr.unterminated);
   if (tr.n_rows == NROWS) {
     CHECK(!memcmp(tr.t, ref.t, sizeof(double) * NROWS));
     CHECK(!memcmp(tr.pos, ref.pos, sizeof(double) * NROWS * 18));
     CHECK(!memcmp(tr.vel, ref.vel, sizeof(double) * NROWS * 18));
-    CHECK(tsgi_trajectory_pos(&tr, 100, 4)[1] == ref.pos[100 * 18 + 3 * 3 + 1]);
+    CHECK(tsg_trajectory_pos(&tr, 100, 4)[1] == ref.pos[100 * 18 + 3 * 3 + 1]);
   }
-  tsgi_trajectory_free(&tr);
-  tsgi_trajectory_free(&ref);
+  tsg_trajectory_free(&tr);
+  tsg_trajectory_free(&ref);
   tsg_model_destroy(&m);
 }
 
@@ -228,72 +226,72 @@ static int write_text(const char *path, const char *text) {
 #define HDR1 "t,n1_x,n1_y,n1_z,n1_vx,n1_vy,n1_vz\n"
 
 static void test_csv_truncated(void) {
-  tsgi_trajectory tr;
+  tsg_trajectory tr;
   char err[512] = "";
   /* a run that died in the middle of a line */
   write_text("trunc.csv", HDR1 "0,1,2,3,4,5,6\n0.5,1.5,2.5,3.5,4.5,5.5,6.5\n1,1.25,2.2");
-  CHECK_OK(tsgi_trajectory_read("trunc.csv", &tr, err, sizeof err));
+  CHECK_OK(tsg_trajectory_read("trunc.csv", &tr, err, sizeof err));
   CHECK(tr.n_rows == 2 && tr.truncated && tr.n_nodes == 1);
   if (tr.n_rows == 2) CHECK(tr.t[1] == 0.5 && tr.pos[5] == 3.5 && tr.vel[5] == 6.5);
-  tsgi_trajectory_free(&tr);
+  tsg_trajectory_free(&tr);
   /* ... or in the middle of the last number: "6.5e" */
   write_text("trunc2.csv", HDR1 "0,1,2,3,4,5,6\n0.5,1.5,2.5,3.5,4.5,5.5,6.5e");
-  CHECK_OK(tsgi_trajectory_read("trunc2.csv", &tr, err, sizeof err));
+  CHECK_OK(tsg_trajectory_read("trunc2.csv", &tr, err, sizeof err));
   CHECK(tr.n_rows == 1 && tr.truncated);
-  tsgi_trajectory_free(&tr);
+  tsg_trajectory_free(&tr);
   /* a complete last line without its newline is kept */
   write_text("nonl.csv", HDR1 "0,1,2,3,4,5,6\n0.5,1.5,2.5,3.5,4.5,5.5,6.5");
-  CHECK_OK(tsgi_trajectory_read("nonl.csv", &tr, err, sizeof err));
+  CHECK_OK(tsg_trajectory_read("nonl.csv", &tr, err, sizeof err));
   CHECK(tr.n_rows == 2 && !tr.truncated && tr.unterminated);
-  tsgi_trajectory_free(&tr);
+  tsg_trajectory_free(&tr);
   /* CRLF line ends */
   write_text("crlf.csv", "t,n1_x,n1_y,n1_z,n1_vx,n1_vy,n1_vz\r\n0,1,2,3,4,5,6\r\n");
-  CHECK_OK(tsgi_trajectory_read("crlf.csv", &tr, err, sizeof err));
+  CHECK_OK(tsg_trajectory_read("crlf.csv", &tr, err, sizeof err));
   CHECK(tr.n_rows == 1 && tr.vel[2] == 6);
-  tsgi_trajectory_free(&tr);
+  tsg_trajectory_free(&tr);
 }
 
 static void test_csv_errors(void) {
-  tsgi_trajectory tr;
+  tsg_trajectory tr;
   char err[512] = "";
   /* a short row in the middle is an error that names the line */
   write_text("short.csv", HDR1 "0,1,2,3,4,5,6\n0.5,1,2,3\n1,1,2,3,4,5,6\n");
-  CHECK(tsgi_trajectory_read("short.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("short.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
   CHECK(strstr(err, "short.csv:3:") && strstr(err, "4 fields, expected 7"));
   CHECK(tr.n_rows == 0 && tr.t == NULL);
   /* a short last line that does end with a newline was not cut by a crash */
   write_text("short2.csv", HDR1 "0,1,2,3,4,5,6\n0.5,1,2,3\n");
-  CHECK(tsgi_trajectory_read("short2.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("short2.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
   /* a long row */
   write_text("long.csv", HDR1 "0,1,2,3,4,5,6,7\n");
-  CHECK(tsgi_trajectory_read("long.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("long.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
   CHECK(strstr(err, "8 fields, expected 7") != NULL);
   /* header: wrong count, wrong name */
   write_text("hdr.csv", "t,n1_x,n1_y,n1_z\n0,1,2,3\n");
-  CHECK(tsgi_trajectory_read("hdr.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("hdr.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
   CHECK(strstr(err, "hdr.csv:1:") != NULL);
   write_text("hdr2.csv", "t,n1_x,n1_y,n1_z,n1_vx,n1_vz,n1_vy\n0,1,2,3,4,5,6\n");
-  CHECK(tsgi_trajectory_read("hdr2.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("hdr2.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
   CHECK(strstr(err, "column 6 is 'n1_vz', expected 'n1_vy'") != NULL);
   /* not a number */
   write_text("nan.csv", HDR1 "0,1,2,x,4,5,6\n1,1,2,3,4,5,6\n");
-  CHECK(tsgi_trajectory_read("nan.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("nan.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
   CHECK(strstr(err, "nan.csv:2: field 4 (n1_z)") != NULL);
   /* time going back */
   write_text("back.csv", HDR1 "1,1,2,3,4,5,6\n0.5,1,2,3,4,5,6\n");
-  CHECK(tsgi_trajectory_read("back.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("back.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
   /* header only, empty file, missing file */
   write_text("empty.csv", HDR1);
-  CHECK(tsgi_trajectory_read("empty.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("empty.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
   write_text("empty2.csv", "");
-  CHECK(tsgi_trajectory_read("empty2.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
-  CHECK(tsgi_trajectory_read("no/such/file.csv", &tr, err, sizeof err) == TSG_ERR_IO);
+  CHECK(tsg_trajectory_read("empty2.csv", &tr, err, sizeof err) == TSG_ERR_INPUT);
+  CHECK(tsg_trajectory_read("no/such/file.csv", &tr, err, sizeof err) == TSG_ERR_IO);
   CHECK(strstr(err, "no/such/file.csv") != NULL);
   /* a run that diverged writes nan: read as such */
   write_text("diverged.csv", HDR1 "0,1,2,3,4,5,6\n1,nan,-nan,inf,4,5,6\n");
-  CHECK_OK(tsgi_trajectory_read("diverged.csv", &tr, err, sizeof err));
+  CHECK_OK(tsg_trajectory_read("diverged.csv", &tr, err, sizeof err));
   CHECK(tr.n_rows == 2 && isnan(tr.pos[3]) && isinf(tr.pos[5]));
-  tsgi_trajectory_free(&tr);
+  tsg_trajectory_free(&tr);
 }
 
 /* The derived quantities against their closed forms for the rigid rotation. */
@@ -301,17 +299,17 @@ static void test_errors_closed_form(void) {
   tsg_model *m = prism(0, 0);
   CHECK(m != NULL);
   if (!m) return;
-  tsgi_trajectory ref;
+  tsg_trajectory ref;
   write_run("prism_errors", m, OMEGA, &ref);
   int nodes[4], n = 0;
   unsigned axes[4];
   double at[12];
-  CHECK_OK(tsgi_model_fixed_nodes(m, nodes, axes, at, 4, &n));
+  CHECK_OK(tsg_plot_fixed_nodes(m, nodes, axes, at, 4, &n));
   CHECK(n == 3 && nodes[0] == 1 && nodes[2] == 3 && axes[0] == TSG_AXES_ALL &&
         axes[2] == TSG_AXIS_Z);
   double *be = malloc(sizeof(double) * 3 * NROWS), *fe = malloc(sizeof(double) * 3 * NROWS);
-  CHECK_OK(tsgi_bar_length_errors(m, &ref, be));
-  CHECK_OK(tsgi_fixed_node_errors(m, &ref, fe));
+  CHECK_OK(tsg_plot_bar_length_errors(m, &ref, be));
+  CHECK_OK(tsg_plot_fixed_node_errors(m, &ref, fe));
   double max_be = 0, max_fe = 0;
   for (int k = 0; k < NROWS; k++) {
     for (int b = 0; b < 3; b++)
@@ -327,22 +325,22 @@ static void test_errors_closed_form(void) {
   MEASURE("max bar length error of the rigid rotation (m)", max_be);
   free(be);
   free(fe);
-  tsgi_trajectory_free(&ref);
+  tsg_trajectory_free(&ref);
   tsg_model_destroy(&m);
 }
 
-/* Every figure of a run through tsgi_plot_run(), then the overlays of two runs. */
+/* Every figure of a run through tsg_plot_run(), then the overlays of two runs. */
 static void test_run_figures(void) {
   tsg_model *m = prism(1, 1);
   CHECK(m != NULL);
   if (!m) return;
-  tsgi_trajectory ref, ref2, tr, tr2;
+  tsg_trajectory ref, ref2, tr, tr2;
   write_run("prism_run", m, OMEGA, &ref);
   write_run("prism_run2", m, -0.5 * OMEGA, &ref2);
   char err[512] = "";
-  CHECK_OK(tsgi_trajectory_read("prism_run/trajectory.csv", &tr, err, sizeof err));
-  CHECK_OK(tsgi_trajectory_read("prism_run2/trajectory.csv", &tr2, err, sizeof err));
-  tsgi_run_plot req;
+  CHECK_OK(tsg_trajectory_read("prism_run/trajectory.csv", &tr, err, sizeof err));
+  CHECK_OK(tsg_trajectory_read("prism_run2/trajectory.csv", &tr2, err, sizeof err));
+  tsg_run_plot req;
   memset(&req, 0, sizeof req);
   req.dir = "prism_run";
   req.run = &tr;
@@ -350,8 +348,8 @@ static void test_run_figures(void) {
   req.model = m;
   req.compare = &tr2;
   req.label2 = "spinning back";
-  static tsgi_run_plot_result res;
-  tsg_status st = tsgi_plot_run(&req, &res, err, sizeof err);
+  static tsg_run_plot_result res;
+  tsg_status st = tsg_plot_run(&req, &res, err, sizeof err);
   CHECK_OK(st);
   if (st) fprintf(stderr, "%s\n", err);
   CHECK(res.n_written == 7 && res.n_notes == 0);
@@ -376,29 +374,29 @@ static void test_run_figures(void) {
   int bad_nodes[1] = {7};
   req.nodes = bad_nodes;
   req.n_nodes = 1;
-  CHECK(tsgi_plot_run(&req, &res, err, sizeof err) == TSG_ERR_ARG);
+  CHECK(tsg_plot_run(&req, &res, err, sizeof err) == TSG_ERR_ARG);
   CHECK(strstr(err, "node 7") != NULL);
   req.n_nodes = 0;
   double bad_times[1] = {10.0};
   req.times = bad_times;
   req.n_times = 1;
-  CHECK(tsgi_plot_run(&req, &res, err, sizeof err) == TSG_ERR_ARG);
+  CHECK(tsg_plot_run(&req, &res, err, sizeof err) == TSG_ERR_ARG);
   req.n_times = 0;
   req.dir = "no/such/dir";
-  CHECK(tsgi_plot_run(&req, &res, err, sizeof err) == TSG_ERR_IO);
+  CHECK(tsg_plot_run(&req, &res, err, sizeof err) == TSG_ERR_IO);
   CHECK(strstr(err, "no/such/dir/coordinates.png") != NULL);
 
   /* without a model: only the node figures, and a note */
   req.dir = "prism_run2";
   req.model = NULL;
   req.compare = NULL;
-  CHECK_OK(tsgi_plot_run(&req, &res, err, sizeof err));
+  CHECK_OK(tsg_plot_run(&req, &res, err, sizeof err));
   CHECK(res.n_written == 2 && res.n_notes == 1);
 
-  tsgi_trajectory_free(&tr);
-  tsgi_trajectory_free(&tr2);
-  tsgi_trajectory_free(&ref);
-  tsgi_trajectory_free(&ref2);
+  tsg_trajectory_free(&tr);
+  tsg_trajectory_free(&tr2);
+  tsg_trajectory_free(&ref);
+  tsg_trajectory_free(&ref2);
   tsg_model_destroy(&m);
 }
 
@@ -406,26 +404,26 @@ static void test_run_figures(void) {
  * ground without fixed nodes (no fixed-node figure, a note instead). */
 static void test_other_runs(void) {
   tsg_model *m = prism_model(1, 0, 1, 0.0);
-  tsgi_trajectory ref, tr;
+  tsg_trajectory ref, tr;
   char err[512] = "";
-  static tsgi_run_plot_result res;
+  static tsg_run_plot_result res;
   write_motion("prism_small", m, VIBRATE, 0.0, &ref);
-  CHECK_OK(tsgi_trajectory_read("prism_small/trajectory.csv", &tr, err, sizeof err));
-  tsgi_run_plot req;
+  CHECK_OK(tsg_trajectory_read("prism_small/trajectory.csv", &tr, err, sizeof err));
+  tsg_run_plot req;
   memset(&req, 0, sizeof req);
   req.dir = "prism_small";
   req.run = &tr;
   req.label = "small vibration";
   req.model = m;
-  CHECK_OK(tsgi_plot_run(&req, &res, err, sizeof err));
+  CHECK_OK(tsg_plot_run(&req, &res, err, sizeof err));
   CHECK(res.n_written == 5 && png_ok("prism_small/coordinates.png", 1200, 900, 8000));
-  tsgi_trajectory_free(&tr);
-  tsgi_trajectory_free(&ref);
+  tsg_trajectory_free(&tr);
+  tsg_trajectory_free(&ref);
   tsg_model_destroy(&m);
 
   m = prism_model(0, 1, 0, 1.0);
   write_motion("prism_fall", m, FALL, 0.0, &ref);
-  CHECK_OK(tsgi_trajectory_read("prism_fall/trajectory.csv", &tr, err, sizeof err));
+  CHECK_OK(tsg_trajectory_read("prism_fall/trajectory.csv", &tr, err, sizeof err));
   req.dir = "prism_fall";
   req.run = &tr;
   req.label = "falling onto the ground";
@@ -433,12 +431,12 @@ static void test_other_runs(void) {
   double times[4] = {0.0, 0.3, 0.45, 1.0};
   req.times = times;
   req.n_times = 4;
-  CHECK_OK(tsgi_plot_run(&req, &res, err, sizeof err));
+  CHECK_OK(tsg_plot_run(&req, &res, err, sizeof err));
   CHECK(res.n_written == 4 && res.n_notes == 1);
   CHECK(strstr(res.notes[0], "fixed_node_error.png: the model has no fixed nodes") != NULL);
   CHECK(png_ok("prism_fall/timelapse.png", 1800, 600, 8000));
-  tsgi_trajectory_free(&tr);
-  tsgi_trajectory_free(&ref);
+  tsg_trajectory_free(&tr);
+  tsg_trajectory_free(&ref);
   tsg_model_destroy(&m);
 }
 
@@ -456,9 +454,9 @@ static void test_drawing(void) {
   }
   const char *yl[3] = {"x (m)", "y (m)", "z (m)"}, *lab[2] = {"node 4", "node 5"};
   char err[512] = "";
-  CHECK_OK(tsgi_plot_series("series.png", "Series", yl, 3, t, N, 2, data, lab, err, sizeof err));
+  CHECK_OK(tsg_plot_series("series.png", "Series", yl, 3, t, N, 2, data, lab, err, sizeof err));
   CHECK_OK(
-      tsgi_plot_series("series_empty.png", "Series", yl, 3, t, N, 2, empty, lab, err, sizeof err));
+      tsg_plot_series("series_empty.png", "Series", yl, 3, t, N, 2, empty, lab, err, sizeof err));
   CHECK(png_ok("series.png", 1200, 900, 8000) && png_ok("series_empty.png", 1200, 900, 3000));
   const long with = file_size("series.png"), without = file_size("series_empty.png");
   CHECK(with > without + 8000);
@@ -472,7 +470,7 @@ static void test_drawing(void) {
     e[N + k] = k > 150 ? NAN : 1e-9 * exp(0.05 * k);
   }
   const char *el[2] = {"bar 1", "bar 2"};
-  CHECK_OK(tsgi_plot_log_series("log.png", "Errors", "error (m)", t, N, 2, e, el, err, sizeof err));
+  CHECK_OK(tsg_plot_log_series("log.png", "Errors", "error (m)", t, N, 2, e, el, err, sizeof err));
   CHECK(png_ok("log.png", 1200, 900, 8000));
 
   /* more curves than the legend shows */
@@ -485,8 +483,8 @@ static void test_drawing(void) {
     for (int k = 0; k < N; k++)
       many[s * N + k] = 1e-16 * (s + 1) * (1 + k);
   }
-  CHECK_OK(tsgi_plot_log_series("log_many.png", "Twenty bars", "error (m)", t, N, 20, many, ml, err,
-                                sizeof err));
+  CHECK_OK(tsg_plot_log_series("log_many.png", "Twenty bars", "error (m)", t, N, 20, many, ml, err,
+                               sizeof err));
   CHECK(png_ok("log_many.png", 1200, 900, 8000));
 
   /* a structure without ground or flow, one frame */
@@ -496,7 +494,7 @@ static void test_drawing(void) {
   tsg_model_get_nodes(m, xyz);
   tsg_model_get_topology(m, bars, strings);
   const double t0 = 0.0;
-  tsgi_structure_views v;
+  tsg_structure_views v;
   memset(&v, 0, sizeof v);
   v.n_nodes = 6;
   v.n_frames = 1;
@@ -508,25 +506,25 @@ static void test_drawing(void) {
   v.string_nodes = strings;
   v.width = 700;
   v.height = 600;
-  CHECK_OK(tsgi_plot_structure_3d("structure.png", "Prism", &v, err, sizeof err));
+  CHECK_OK(tsg_plot_structure_3d("structure.png", "Prism", &v, err, sizeof err));
   CHECK(png_ok("structure.png", 700, 600, 8000));
   /* a ground far below is left out of the view (and named in the key) */
   v.has_ground = 1;
   v.ground_z = -50.0;
-  CHECK_OK(tsgi_plot_structure_3d("structure_deep.png", "Prism", &v, err, sizeof err));
+  CHECK_OK(tsg_plot_structure_3d("structure_deep.png", "Prism", &v, err, sizeof err));
   CHECK(png_ok("structure_deep.png", 700, 600, 8000));
   v.has_ground = 0;
   /* bad topology is an argument error, not a crash */
   bars[1] = 9;
-  CHECK(tsgi_plot_structure_3d("structure_bad.png", "Prism", &v, err, sizeof err) == TSG_ERR_ARG);
+  CHECK(tsg_plot_structure_3d("structure_bad.png", "Prism", &v, err, sizeof err) == TSG_ERR_ARG);
   CHECK(strstr(err, "bar 1") != NULL);
   tsg_model_destroy(&m);
 
   /* an unwritable path is an error, not an exit() inside PLplot */
-  CHECK(tsgi_plot_series("no/such/dir/x.png", "x", yl, 3, t, N, 2, data, lab, err, sizeof err) ==
+  CHECK(tsg_plot_series("no/such/dir/x.png", "x", yl, 3, t, N, 2, data, lab, err, sizeof err) ==
         TSG_ERR_IO);
   CHECK(strstr(err, "cannot write no/such/dir/x.png") != NULL);
-  CHECK(tsgi_plot_series("x.png", "x", yl, 3, t, 0, 2, data, lab, err, sizeof err) == TSG_ERR_ARG);
+  CHECK(tsg_plot_series("x.png", "x", yl, 3, t, 0, 2, data, lab, err, sizeof err) == TSG_ERR_ARG);
 }
 
 /* ---- the command line ---------------------------------------------------------------- */
@@ -556,7 +554,7 @@ static void test_cli(void) {
     return;
   }
   tsg_model *m = prism(1, 1);
-  tsgi_trajectory ref, ref2;
+  tsg_trajectory ref, ref2;
   write_run("cli_run", m, OMEGA, &ref);
   write_run("cli_run2", m, -OMEGA, &ref2);
   CHECK(run_cli("--help") == 0);
@@ -585,8 +583,8 @@ static void test_cli(void) {
   mkdir("cli_empty", 0777);
   CHECK(run_cli("cli_empty") == 2);
   CHECK(file_contains("cli_err.txt", "cli_empty/trajectory.csv"));
-  tsgi_trajectory_free(&ref);
-  tsgi_trajectory_free(&ref2);
+  tsg_trajectory_free(&ref);
+  tsg_trajectory_free(&ref2);
   tsg_model_destroy(&m);
 }
 
