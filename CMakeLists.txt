@@ -111,3 +111,13 @@ endif()
 if(TSG_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# ---- statics (H7, issue #14): GLPK for the feasible-prestress linear programme ----
+find_library(GLPK_LIB glpk REQUIRED)
+find_path(GLPK_INCLUDE glpk.h REQUIRED)
+foreach(tgt tsgflow_static tsgflow_shared)
+  target_include_directories(${tgt} PRIVATE ${GLPK_INCLUDE})
+  target_link_libraries(${tgt} PRIVATE ${GLPK_LIB})
+endforeach()
+install(FILES include/tsgflow_statics.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# ---- end statics ----

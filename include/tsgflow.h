@@ -449,4 +449,5 @@ TSG_API void tsg_sim_interrupt(tsg_sim *sim);
 #ifdef __cplusplus
 }
 #endif
+#include "tsgflow_statics.h" /* statics: prestress, equilibrium, form finding, modes */
 #endif /* TSGFLOW_H */
