@@ -176,7 +176,7 @@ int tsgs_rigid_modes(const tsg_model *m, const double *n, double *R) {
         s += Uf[(size_t)d * nc + c] * Nk[6 * k + d];
       full[c] = s;
     }
-    tsgi_reduce(m, full, Rr + (size_t)k * nr);
+    tsgs_reduce(m, full, Rr + (size_t)k * nr);
   }
   free(full);
   if (kn == 0 || nr == 0) {
