@@ -18,6 +18,7 @@ static void usage(FILE *f) {
              "  generate KIND [...]         write a model file (prism, tower, icosahedron, ...)\n"
              "  paper [-o DIR]              run the paper's numerical study with figures\n"
              "  plot DIR                    draw the figures of a run\n"
+             "  prestress MODEL [--json F]  self-stress states, mechanisms, feasible prestress\n"
              "\n"
              "  tsgflow COMMAND --help      options of a command\n"
              "  tsgflow --version           version\n"
@@ -65,7 +66,8 @@ int main(int argc, char **argv) {
               {"run", cmd_run},
               {"generate", cmd_generate},
               {"paper", cmd_paper},
-              {"plot", cmd_plot}};
+              {"plot", cmd_plot},
+              {"prestress", cmd_statics}}; /* statics: cli/statics.c */
   for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
     if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
   fprintf(stderr, "tsgflow: unknown command '%s' (try tsgflow --help)\n", cmd);

@@ -1,0 +1,268 @@
+/* tsgflow prestress / equilibrium / formfind / modes: the statics of a model
+ * (include/tsgflow_statics.h, docs/statics.md). Public headers only. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "tsgflow.h"
+
+/* ---- shared helpers ------------------------------------------------------------------ */
+
+/* A number as JSON (shortest round-trip form, "null" when not finite). */
+static void put_num(FILE *f, double x) {
+  if (!isfinite(x)) {
+    fputs("null", f);
+    return;
+  }
+  char buf[40];
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, sizeof buf, "%.*g", prec, x);
+    if (strtod(buf, NULL) == x) break;
+  }
+  fputs(buf, f);
+}
+
+static void put_array(FILE *f, const double *v, int n) {
+  fputc('[', f);
+  for (int i = 0; i < n; i++) {
+    if (i) fputs(", ", f);
+    put_num(f, v[i]);
+  }
+  fputc(']', f);
+}
+
+/* Nonzero if both paths name the same existing file. */
+static int same_file(const char *a, const char *b) {
+  struct stat sa, sb;
+  if (stat(a, &sa) || stat(b, &sb)) return 0;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+/* Refuse an output path that is the input model (never overwrite an input). */
+static int check_output(const char *cmd, const char *model, const char *out) {
+  if (out && same_file(model, out)) {
+    fprintf(stderr, "tsgflow %s: error: the output '%s' is the input model: give another file\n",
+            cmd, out);
+    return EXIT_USAGE;
+  }
+  return EXIT_OK;
+}
+
+/* Open a JSON output ("-" is stdout). */
+static FILE *open_json(const char *cmd, const char *path) {
+  if (!strcmp(path, "-")) return stdout;
+  FILE *f = fopen(path, "w");
+  if (!f) fprintf(stderr, "tsgflow %s: error: cannot write '%s': %s\n", cmd, path, strerror(errno));
+  return f;
+}
+
+static int close_json(const char *cmd, const char *path, FILE *f) {
+  if (f == stdout) return fflush(f) ? EXIT_INTERNAL : EXIT_OK;
+  if (ferror(f) | fclose(f)) {
+    fprintf(stderr, "tsgflow %s: error: writing '%s' failed\n", cmd, path);
+    return EXIT_USAGE;
+  }
+  return EXIT_OK;
+}
+
+static tsg_model *load(const char *path, int *code) {
+  char err[1024];
+  tsg_model *m = NULL;
+  tsg_status st = tsg_model_load(path, &m, err, sizeof err);
+  if (st) {
+    fprintf(stderr, "%s\n", err);
+    *code = cli_exit_for(st);
+  }
+  return m;
+}
+
+/* A positive finite number from an option's argument. */
+static int parse_pos(const char *cmd, const char *opt, const char *s, double *out) {
+  char *end = NULL;
+  double v = strtod(s, &end);
+  if (!end || end == s || *end || !isfinite(v) || !(v > 0)) {
+    fprintf(stderr, "tsgflow %s: error: %s needs a positive number, got '%s'\n", cmd, opt, s);
+    return 0;
+  }
+  *out = v;
+  return 1;
+}
+
+typedef struct {
+  const char *model, *json, *out, *dir;
+  double number;
+  int flag, flag2;
+} statics_args;
+
+/* Parse MODEL and the options every statics command shares; @p value_opts and
+   @p flag_opts list the command's own options. Returns -1 to go on, else an exit code. */
+static int parse_args(int argc, char **argv, const char *cmd, void (*usage)(FILE *),
+                      statics_args *a) {
+  memset(a, 0, sizeof *a);
+  for (int i = 1; i < argc; i++) {
+    const char *s = argv[i];
+    int has_value = i + 1 < argc;
+    if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
+      usage(stdout);
+      return EXIT_OK;
+    } else if (!strcmp(s, "--json") && has_value) {
+      a->json = argv[++i];
+    } else if (!strcmp(s, "-o") && has_value) {
+      a->out = argv[++i];
+    } else if ((!strcmp(s, "--target-force") || !strcmp(s, "--bar-force-density")) && has_value) {
+      if (!parse_pos(cmd, s, argv[++i], &a->number)) return EXIT_USAGE;
+    } else if (!strcmp(s, "--force-densities") && has_value) {
+      a->dir = argv[++i];
+    } else if (!strcmp(s, "--update-rest-lengths") || !strcmp(s, "--at-given-state")) {
+      a->flag = 1;
+    } else if (!strcmp(s, "--vacuum")) {
+      a->flag2 = 1;
+    } else if (s[0] == '-' && s[1]) {
+      fprintf(stderr, "tsgflow %s: error: unknown option '%s' (or its value is missing)\n", cmd, s);
+      return EXIT_USAGE;
+    } else if (!a->model) {
+      a->model = s;
+    } else {
+      fprintf(stderr, "tsgflow %s: error: more than one model given ('%s')\n", cmd, s);
+      return EXIT_USAGE;
+    }
+  }
+  if (!a->model) {
+    usage(stderr);
+    return EXIT_USAGE;
+  }
+  return -1;
+}
+
+/* ---- prestress ----------------------------------------------------------------------- */
+
+static void prestress_usage(FILE *f) {
+  fprintf(f, "usage: tsgflow prestress MODEL [--json FILE] [--target-force F]\n"
+             "\n"
+             "The equilibrium matrix of MODEL's geometry: the number of independent self-stress\n"
+             "states s and of infinitesimal mechanisms m (rigid-body modes removed, Maxwell/\n"
+             "Calladine's b - (dof - rigid) = s - m checked), a basis of the self-stress states\n"
+             "by SVD, and a feasible self-stress (every string in tension, every bar in\n"
+             "compression) found by linear programming.\n"
+             "  --json FILE       write {\"self_stress_states\", \"mechanisms\", \"feasible\",\n"
+             "                    \"force_densities\": [strings..., bars...], ...} (- for stdout)\n"
+             "  --target-force F  scale the self-stress so that the largest member force is F N\n"
+             "                    (default: fitted to the model's own string prestress)\n"
+             "exit status: 0 a feasible self-stress exists, 2 bad input, 3 no feasible\n"
+             "self-stress (the JSON is written all the same)\n");
+}
+
+static void prestress_json(FILE *f, const tsg_prestress_result *r) {
+  fprintf(f, "{\"self_stress_states\": %d, \"mechanisms\": %d, \"feasible\": %s,\n",
+          r->self_stress_states, r->mechanisms, r->feasible ? "true" : "false");
+  fputs(" \"force_densities\": ", f);
+  put_array(f, r->force_densities, r->self_stress_states ? r->members : 0);
+  fprintf(f, ",\n \"members\": %d, \"dof\": %d, \"rank\": %d, \"rigid_body_modes\": %d,\n",
+          r->members, r->dof, r->rank, r->rigid_body_modes);
+  fprintf(f,
+          " \"maxwell_calladine\": {\"b_minus_dof_plus_rigid\": %d, \"s_minus_m\": %d, "
+          "\"ok\": %s},\n",
+          r->members - r->dof + r->rigid_body_modes, r->self_stress_states - r->mechanisms,
+          r->maxwell_ok ? "true" : "false");
+  fputs(" \"margin\": ", f);
+  put_num(f, r->margin);
+  fputs(",\n \"singular_values\": ", f);
+  put_array(f, r->singular_values, r->n_singular);
+  fputs(",\n \"basis\": [", f);
+  for (int k = 0; k < r->self_stress_states; k++) {
+    if (k) fputs(", ", f);
+    put_array(f, r->basis + (size_t)k * (size_t)r->members, r->members);
+  }
+  fputs("]}\n", f);
+}
+
+static void prestress_print(const char *path, const tsg_model *m, const tsg_prestress_result *r) {
+  tsg_model_info info;
+  tsg_model_get_info(m, &info);
+  printf("%s: equilibrium matrix %d x %d (free coordinates x members), rank %d\n", path, r->dof,
+         r->members, r->rank);
+  printf("  self-stress states  %d\n", r->self_stress_states);
+  printf("  mechanisms          %d infinitesimal (%d rigid-body modes removed)\n", r->mechanisms,
+         r->rigid_body_modes);
+  printf("  Maxwell/Calladine   b - (dof - rigid) = %d - %d = %d, s - m = %d: %s\n", r->members,
+         r->dof - r->rigid_body_modes, r->members - r->dof + r->rigid_body_modes,
+         r->self_stress_states - r->mechanisms, r->maxwell_ok ? "ok" : "MISMATCH");
+  printf("  feasible            %s\n",
+         r->feasible ? "yes: every string in tension, every bar in compression" : "no");
+  if (!r->self_stress_states) return;
+  int *sn = malloc(sizeof(int) * 2 * ((size_t)info.strings + 1));
+  int *bn = malloc(sizeof(int) * 2 * ((size_t)info.bars + 1));
+  if (!sn || !bn) {
+    free(sn);
+    free(bn);
+    return;
+  }
+  tsg_model_get_topology(m, bn, sn);
+  printf("  force densities (N/m)%s:\n", r->feasible ? "" : " of the best self-stress found");
+  for (int j = 0; j < r->members; j++) {
+    int isb = j >= info.strings, k = isb ? j - info.strings : j;
+    const int *nd = isb ? bn + 2 * k : sn + 2 * k;
+    printf("    %-6s %-4d nodes %d-%d  q = %.6g\n", isb ? "bar" : "string", k + 1, nd[0], nd[1],
+           r->force_densities[j]);
+  }
+  free(sn);
+  free(bn);
+}
+
+static int cmd_prestress(int argc, char **argv) {
+  statics_args a;
+  int code = parse_args(argc, argv, "prestress", prestress_usage, &a);
+  if (code >= 0) return code;
+  tsg_model *m = load(a.model, &code);
+  if (!m) return code;
+  tsg_prestress_options o = tsg_default_prestress_options();
+  o.target_force = a.number;
+  tsg_prestress_result r;
+  char err[512];
+  tsg_status st = tsg_prestress(m, NULL, &o, &r, err, sizeof err);
+  if (st) {
+    fprintf(stderr, "%s: error: %s\n", a.model, err);
+    tsg_model_destroy(&m);
+    return cli_exit_for(st);
+  }
+  prestress_print(a.model, m, &r);
+  code = EXIT_OK;
+  if (a.json) {
+    code = check_output("prestress", a.model, a.json);
+    FILE *f = code ? NULL : open_json("prestress", a.json);
+    if (f) {
+      prestress_json(f, &r);
+      code = close_json("prestress", a.json, f);
+    } else if (!code) {
+      code = EXIT_USAGE;
+    }
+  }
+  if (!code && !r.self_stress_states) {
+    fprintf(stderr,
+            "%s: no self-stress state: the equilibrium matrix has full column rank %d, so this "
+            "geometry cannot be prestressed (try tsgflow formfind)\n",
+            a.model, r.rank);
+    code = EXIT_SIMFAIL;
+  } else if (!code && !r.feasible) {
+    fprintf(stderr,
+            "%s: no feasible self-stress: none of the %d self-stress states has every string "
+            "in tension and every bar in compression\n",
+            a.model, r.self_stress_states);
+    code = EXIT_SIMFAIL;
+  }
+  tsg_prestress_result_free(&r);
+  tsg_model_destroy(&m);
+  return code;
+}
+
+/* ---- dispatch ------------------------------------------------------------------------ */
+
+int cmd_statics(int argc, char **argv) {
+  if (!strcmp(argv[0], "prestress")) return cmd_prestress(argc, argv);
+  fprintf(stderr, "tsgflow: unknown statics command '%s'\n", argv[0]);
+  return EXIT_USAGE;
+}
