@@ -12,6 +12,8 @@ typedef struct {
   int quiet, no_progress;
   double checkpoint_every; /* simulated seconds between checkpoints; NAN or <= 0: none */
   int resume;              /* nonzero: continue the run in outdir from its checkpoint */
+  const char *const *overrides; /* --set PATH=VALUE, applied in order (H8) */
+  int n_overrides;
 } cli_run_args;
 
 typedef struct {

@@ -12,12 +12,14 @@
 #include "cli.h"
 #include "cli_run.h"
 #include "io/output.h"
+#include "rundir.h"
 #include "tsgflow.h"
 
 static tsg_sim *volatile active_sim;
+static volatile sig_atomic_t stop_signal; /* checked between output rows too */
 
 static void on_signal(int sig) {
-  (void)sig;
+  stop_signal = sig;
   tsg_sim *s = active_sim;
   if (s) tsg_sim_interrupt(s);
 }
@@ -40,24 +42,6 @@ int cli_mkdir_p(const char *dir) {
   if (mkdir(buf, 0777) && errno != EEXIST) return -1;
   struct stat st;
   return stat(buf, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
-}
-
-static int copy_file(const char *from, const char *to) {
-  FILE *a = fopen(from, "rb");
-  if (!a) return -1;
-  FILE *b = fopen(to, "wb");
-  if (!b) {
-    fclose(a);
-    return -1;
-  }
-  char buf[65536];
-  size_t k;
-  int bad = 0;
-  while ((k = fread(buf, 1, sizeof buf, a)) > 0)
-    if (fwrite(buf, 1, k, b) != k) bad = 1;
-  fclose(a);
-  if (fclose(b)) bad = 1;
-  return bad ? -1 : 0;
 }
 
 static void progress(double t, double t_end, double wall, int done) {
@@ -90,26 +74,32 @@ typedef struct {
   long row; /* index of the output row at the checkpoint time */
 } run_resume;
 
-static int write_resume(const char *dir, const run_resume *r, const char *ever, int ns) {
-  char path[4096], tmp[4200];
-  snprintf(path, sizeof path, "%s/checkpoint.opts", dir);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) return -1;
+typedef struct {
+  const run_resume *r;
+  const char *ever;
+  int ns;
+} resume_file;
+
+static int resume_fill(FILE *f, void *ctx) {
+  const resume_file *rf = ctx;
+  const run_resume *r = rf->r;
   fprintf(f,
           "t_end %a\noutput_dt %a\nrtol %a\natol %a\nmethod %d\nsolver %d\nproject %d\n"
           "max_steps %ld\nmin_step %a\nmax_drift %a\nevery %a\nrow %ld\never",
           r->o.t_end, r->o.output_dt, r->o.rtol, r->o.atol, (int)r->o.method, (int)r->o.solver,
           r->o.project, r->o.max_steps, r->o.min_step, r->o.max_drift, r->every, r->row);
-  for (int k = 0; k < ns; k++)
-    fprintf(f, " %d", ever[k]);
+  for (int k = 0; k < rf->ns; k++)
+    fprintf(f, " %d", rf->ever[k]);
   fputc('\n', f);
-  int bad = ferror(f) != 0;
-  bad |= fflush(f) != 0;
-  bad |= fsync(fileno(f)) != 0;
-  bad |= fclose(f) != 0;
-  if (bad || rename(tmp, path)) return -1;
-  return 0;
+  return ferror(f) ? -1 : 0;
+}
+
+static int write_resume(const cli_rundir *d, const run_resume *r, const char *ever, int ns) {
+  char *path = cli_rundir_path(d, "checkpoint.opts");
+  resume_file rf = {r, ever, ns};
+  int e = path ? tsgi_write_atomic(path, resume_fill, &rf) : ENOMEM;
+  free(path);
+  return e ? -1 : 0;
 }
 
 static int read_resume(const char *dir, run_resume *r, char *ever, int ns) {
@@ -151,11 +141,67 @@ static FILE *truncate_rows(const char *path, long rows) {
   return f;
 }
 
+/* --resume continues with the checkpoint's options: --t-end may move the end (past the
+   checkpoint, checked once its time is known); the options that would change the
+   integration (and so the continuation of the saved run) are refused. */
+static int resume_options(const cli_run_args *a, tsg_sim_options *o) {
+  const struct {
+    const char *name;
+    int given;
+    double now, saved;
+  } fixed[] = {{"--rtol", !isnan(a->rtol), a->rtol, o->rtol},
+               {"--atol", !isnan(a->atol), a->atol, o->atol},
+               {"--output-dt", !isnan(a->output_dt), a->output_dt, o->output_dt},
+               {"--method", a->method >= 0, a->method, (double)o->method},
+               {"--solver", a->solver >= 0, a->solver, (double)o->solver},
+               {"--project", a->project >= 0, a->project, (double)o->project}};
+  for (size_t i = 0; i < sizeof fixed / sizeof *fixed; i++)
+    if (fixed[i].given && fixed[i].now != fixed[i].saved) {
+      fprintf(stderr,
+              "tsgflow run: %s cannot change on --resume (the run continues with the options "
+              "it was started with, %s/checkpoint.opts); only --t-end may\n",
+              fixed[i].name, cli_escaped(a->outdir));
+      return -1;
+    }
+  if (!isnan(a->t_end)) o->t_end = a->t_end;
+  return 0;
+}
+
+/* Options a run can keep: positive, and a row count that fits (output_dt 1e-300 would
+   ask for 1e300 rows). */
+#define RUN_MAX_ROWS 100000000.0
+static int check_run_options(const tsg_sim_options *o) {
+  if (!(o->t_end > 0) || !(o->rtol > 0 && o->rtol < 1) || !(o->atol > 0) || !(o->output_dt > 0) ||
+      !isfinite(o->t_end)) {
+    fprintf(stderr, "tsgflow run: t-end, rtol (< 1), atol and output-dt must be > 0\n");
+    return -1;
+  }
+  double rows = o->t_end / o->output_dt;
+  if (!(rows <= RUN_MAX_ROWS)) {
+    fprintf(stderr,
+            "tsgflow run: output-dt %g s gives %.3g output rows up to t-end %g s, more than "
+            "the limit of %.0f; choose a larger output-dt\n",
+            o->output_dt, rows, o->t_end, RUN_MAX_ROWS);
+    return -1;
+  }
+  return 0;
+}
+
+static int run_model(const cli_run_args *a, cli_run_result *res, cli_rundir *rd);
+
 int cli_run_model(const cli_run_args *a, cli_run_result *res) {
+  cli_rundir rd = {.dir = NULL, .lock_fd = -1};
+  int code = run_model(a, res, &rd);
+  cli_rundir_close(&rd);
+  return code;
+}
+
+static int run_model(const cli_run_args *a, cli_run_result *res, cli_rundir *rd) {
   memset(res, 0, sizeof *res);
   char err[1024];
   tsg_model *m = NULL;
-  tsg_status st = tsg_model_load(a->model, &m, err, sizeof err);
+  tsg_status st =
+      tsg_model_load(a->model, &m, err, sizeof err);
   if (st) {
     fprintf(stderr, "%s\n", err);
     return cli_exit_for(st);
@@ -169,8 +215,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   if (a->method >= 0) o.method = (tsg_method)a->method;
   if (a->solver >= 0) o.solver = (tsg_solver)a->solver;
   if (a->project >= 0) o.project = a->project;
-  if (!(o.t_end > 0) || !(o.rtol > 0 && o.rtol < 1) || !(o.atol > 0) || !(o.output_dt > 0)) {
-    fprintf(stderr, "tsgflow run: t-end, rtol (< 1), atol and output-dt must be > 0\n");
+  if (!a->resume && check_run_options(&o)) {
     tsg_model_destroy(&m);
     return EXIT_USAGE;
   }
@@ -194,15 +239,22 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
       return EXIT_USAGE;
     }
     o = rr.o;
+    if (resume_options(a, &o) || check_run_options(&o)) {
+      free(ever);
+      tsg_model_destroy(&m);
+      return EXIT_USAGE;
+    }
   }
-  /* outputs must be writable before the run starts */
-  char path[4096], csvpath[4096];
-  if (cli_mkdir_p(a->outdir)) {
-    fprintf(stderr, "%s: error: cannot create output directory: %s\n", a->outdir, strerror(errno));
+  /* outputs must be writable before the run starts; one writer; never over an input */
+  char *path = NULL, *csvpath = NULL, *ckpt = NULL;
+  int rc = cli_rundir_open(rd, a->outdir);
+  if (!rc && !a->resume) rc = cli_rundir_guard_input(rd, a->model);
+  if (rc) {
     free(ever);
     tsg_model_destroy(&m);
-    return EXIT_USAGE;
+    return rc;
   }
+  signal(SIGXFSZ, SIG_IGN); /* a file size limit: EFBIG, reported like a full disk */
   /* a model the solver refuses (too large, singular) leaves no files behind */
   tsg_sim *sim = NULL;
   st = tsg_sim_create(m, &o, &sim, err, sizeof err);
@@ -212,9 +264,19 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     tsg_model_destroy(&m);
     return cli_exit_for(st);
   }
-  snprintf(csvpath, sizeof csvpath, "%s/trajectory.csv", a->outdir);
+  char hash[32];
+  csvpath = cli_rundir_keep(rd, "trajectory.csv");
+  path = cli_rundir_keep(rd, "model.yaml");
+  ckpt = cli_rundir_keep(rd, "checkpoint");
+  if (!csvpath || !path || !ckpt) exit(EXIT_INTERNAL);
+  if (!a->resume && (rc = cli_rundir_begin(rd, a->model, 0, hash)) != 0) {
+    free(ever);
+    tsg_sim_destroy(&sim);
+    tsg_model_destroy(&m);
+    return rc;
+  }
   /* when resuming, the rows after the checkpoint are cut once its time is known */
-  FILE *csv = fopen(csvpath, a->resume ? "r+" : "w");
+  FILE *csv = a->resume ? fopen(csvpath, "r+") : cli_rundir_create(rd, "trajectory.csv");
   if (!csv) {
     fprintf(stderr, "%s: error: cannot %s: %s\n", csvpath, a->resume ? "reopen" : "write",
             strerror(errno));
@@ -223,8 +285,9 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     tsg_model_destroy(&m);
     return EXIT_USAGE;
   }
-  snprintf(path, sizeof path, "%s/model.yaml", a->outdir);
-  if (strcmp(a->model, path) && copy_file(a->model, path)) {
+  /* with --set, the copy is the model as overridden (what --resume reloads) */
+  if (a->n_overrides ? tsg_model_save(m, path, NULL, 0) != TSG_OK
+                     : cli_rundir_copy_model(rd, a->model)) {
     fprintf(stderr, "%s: error: cannot write a copy of the model\n", path);
     fclose(csv);
     free(ever);
@@ -235,8 +298,6 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   tsgi_summary sum;
   memset(&sum, 0, sizeof sum);
   tsg_sim_get_energy(sim, &sum.e0); /* at t = 0, also when resuming */
-  char ckpt[4096];
-  snprintf(ckpt, sizeof ckpt, "%s/checkpoint", a->outdir);
   if (a->resume && tsg_sim_restore(sim, ckpt)) {
     fprintf(stderr, "%s: error: %s\n", ckpt, tsg_sim_error(sim));
     fclose(csv);
@@ -244,6 +305,23 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     tsg_sim_destroy(&sim);
     tsg_model_destroy(&m);
     return EXIT_USAGE;
+  }
+  if (a->resume && !(tsg_sim_time(sim) >= 0 && tsg_sim_time(sim) < o.t_end)) {
+    fprintf(stderr,
+            "%s: error: the checkpoint is at t = %g s, not within the run (0 to t-end %g s)\n",
+            cli_escaped(ckpt), tsg_sim_time(sim), o.t_end);
+    fclose(csv);
+    free(ever);
+    tsg_sim_destroy(&sim);
+    tsg_model_destroy(&m);
+    return EXIT_USAGE;
+  }
+  if (a->resume && (rc = cli_rundir_begin(rd, a->model, 1, hash)) != 0) {
+    fclose(csv);
+    free(ever);
+    tsg_sim_destroy(&sim);
+    tsg_model_destroy(&m);
+    return rc;
   }
   if (a->resume) {
     /* the row of the saved state, from its time: the options file may be one behind */
@@ -292,19 +370,30 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   int rows = (int)k0, drew = 0;
   double t_done = a->resume ? tsg_sim_time(sim) : 0;
   double next_ckpt = t_done + rr.every;
+  long good = ftell(csv); /* end of the last complete row */
   for (long k = k0; k <= K + extra; k++) {
     double t = k <= K ? (double)k * o.output_dt : o.t_end;
     if (k == K && !extra) t = o.t_end;
+    if (stop_signal) { /* also between rows that need no integrator step */
+      snprintf(io_reason, sizeof io_reason, "interrupted by signal %d at t = %.9g s",
+               (int)stop_signal, t_done);
+      run_st = TSG_ERR_INTERRUPTED;
+      break;
+    }
     run_st = tsg_sim_advance(sim, t);
     if (run_st) break;
     tsg_sim_get_state(sim, xyz, vel);
     tsgi_csv_row(csv, t, N, xyz, vel);
     if (fflush(csv) || ferror(csv)) {
-      snprintf(io_reason, sizeof io_reason, "%s: cannot write: %s", csvpath, strerror(errno));
-      fprintf(stderr, "%s: error: cannot write: %s\n", csvpath, strerror(errno));
+      int e = errno;
+      cli_rundir_trim(csv, good); /* no torn row */
+      snprintf(io_reason, sizeof io_reason, "at t = %.9g s: %s: cannot write: %s", t,
+               cli_escaped(csvpath), strerror(e));
+      fprintf(stderr, "%s: error: cannot write: %s\n", cli_escaped(csvpath), strerror(e));
       run_st = TSG_ERR_IO;
       break;
     }
+    good = ftell(csv);
     rows++;
     t_done = t;
     tsg_sim_get_tensions(sim, ten);
@@ -315,7 +404,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
       rr.row = k;
       /* the state first, then the options: a kill between the two leaves options that
          --resume corrects from the state's own time */
-      if (tsg_sim_save(sim, ckpt) || write_resume(a->outdir, &rr, ever, info.strings)) {
+      if (tsg_sim_save(sim, ckpt) || write_resume(rd, &rr, ever, info.strings)) {
         snprintf(io_reason, sizeof io_reason, "%s: cannot write the checkpoint", a->outdir);
         fprintf(stderr, "%s: error: cannot write the checkpoint\n", a->outdir);
         run_st = TSG_ERR_IO;
@@ -340,7 +429,7 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
     /* stop cleanly: a checkpoint at the last row written */
     rr.o = o;
     rr.row = rows - 1;
-    if (!tsg_sim_save(sim, ckpt) && !write_resume(a->outdir, &rr, ever, info.strings))
+    if (!tsg_sim_save(sim, ckpt) && !write_resume(rd, &rr, ever, info.strings))
       fprintf(stderr, "%s: checkpoint written at t = %g s; continue with tsgflow run --resume %s\n",
               a->model, t_done, a->outdir);
   }
@@ -354,8 +443,10 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   sum.slack = slack;
   sum.ever_slack = everl;
   sum.status = run_st == TSG_OK ? "ok" : run_st == TSG_ERR_INTERRUPTED ? "interrupted" : "failed";
-  sum.reason = run_st == TSG_ERR_IO ? io_reason : run_st ? tsg_sim_error(sim) : NULL;
+  const char *reason = io_reason[0] ? io_reason : run_st ? tsg_sim_error(sim) : NULL;
+  sum.reason = reason;
   sum.model = a->model;
+  sum.model_hash = hash[0] ? hash : NULL;
   sum.method = tsgi_method_name(o.method);
   sum.solver = tsgi_solver_name(o.solver);
   sum.options = o;
@@ -363,19 +454,17 @@ int cli_run_model(const cli_run_args *a, cli_run_result *res) {
   sum.t_reached = t_done;
   sum.wall_seconds = wall;
   sum.rows = rows;
-  snprintf(path, sizeof path, "%s/summary.json", a->outdir);
-  int wrote = tsgi_summary_write(path, &sum) == 0;
+  int wrote = tsgi_summary_write(cli_rundir_keep(rd, "summary.json"), &sum) == 0;
   res->wall_seconds = wall;
   res->stats = sum.stats;
   res->e0 = sum.e0;
   res->e1 = sum.e1;
   res->t_reached = t_done;
   int code = EXIT_OK;
-  if (run_st == TSG_ERR_IO) {
-    code = EXIT_USAGE;
-  } else if (run_st) {
-    fprintf(stderr, "%s: error: simulation %s: %s\n", a->model,
-            run_st == TSG_ERR_INTERRUPTED ? "interrupted" : "failed", tsg_sim_error(sim));
+  if (run_st) {
+    if (run_st != TSG_ERR_IO)
+      fprintf(stderr, "%s: error: simulation %s: %s\n", a->model,
+              run_st == TSG_ERR_INTERRUPTED ? "interrupted" : "failed", reason);
     fprintf(stderr, "%s: kept %d rows up to t = %g s in %s\n", a->model, rows, t_done, csvpath);
     code = EXIT_SIMFAIL;
   } else if (!a->quiet) {
@@ -429,6 +518,9 @@ static void run_usage(FILE *f) {
              "                       integrator restarts there, so a resumed run is identical)\n"
              "  --resume DIR         continue the run in DIR from its last checkpoint,\n"
              "                       appending to its trajectory.csv\n"
+             "  --set PATH=VALUE     override a value of the model, e.g. --set\n"
+             "                       fluid.velocity=[1,0,0] --set strings.*.stiffness=1e5\n"
+             "                       (docs/model-format.md, \"Overrides\"); repeatable\n"
              "  --quiet              print nothing but errors\n"
              "  --no-progress        no progress bar\n"
              "\n"
@@ -516,6 +608,15 @@ int cmd_run(int argc, char **argv) {
       a.resume = 1;
       a.outdir = v;
       i++;
+    } else if (!strcmp(s, "--set")) { /* H8: overrides, kept in argv's order */
+      static const char *sets[256];
+      if (!v || a.n_overrides == 256) {
+        fprintf(stderr, "tsgflow run: --set needs PATH=VALUE (at most 256 of them)\n");
+        return EXIT_USAGE;
+      }
+      sets[a.n_overrides++] = v;
+      a.overrides = sets;
+      i++;
     } else if (!strcmp(s, "--no-progress")) {
       a.no_progress = 1;
     } else if (s[0] == '-' && s[1]) {
@@ -529,6 +630,10 @@ int cmd_run(int argc, char **argv) {
     }
   }
   if (a.resume) {
+    if (a.n_overrides) {
+      fprintf(stderr, "tsgflow run: --set and --resume: DIR/model.yaml holds the overrides\n");
+      return EXIT_USAGE;
+    }
     if (a.model) {
       fprintf(stderr, "tsgflow run: --resume takes the run's directory, not a model\n");
       return EXIT_USAGE;

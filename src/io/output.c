@@ -1,9 +1,14 @@
 /* trajectory.csv and summary.json writers, and the method/solver name tables. */
 #include "io/output.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 static const struct {
   tsg_method m;
@@ -69,6 +74,72 @@ void tsgi_csv_row(FILE *f, double t, int nodes, const double *xyz, const double 
   fputc('\n', f);
 }
 
+/* ---- one write-fsync-rename helper ------------------------------------------------- */
+
+/* A new temporary file beside @p path: ".BASE.PID.N.tmp", created exclusively and never
+   through a symbolic link. Returns its descriptor and fills @p tmp, or -1 with errno. */
+static int create_temp(const char *path, char *tmp, size_t size) {
+  const char *slash = strrchr(path, '/');
+  int dlen = slash ? (int)(slash - path + 1) : 0;
+  const char *base = slash ? slash + 1 : path;
+  static unsigned serial;
+  for (int tries = 0; tries < 100; tries++) {
+    int n = snprintf(tmp, size, "%.*s.%s.%ld.%u.tmp", dlen, path, base, (long)getpid(), serial++);
+    if (n < 0 || (size_t)n >= size) {
+      errno = ENAMETOOLONG;
+      return -1;
+    }
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd >= 0 || errno != EEXIST) return fd;
+  }
+  return -1;
+}
+
+/* fsync the directory holding @p path, so that a rename survives a crash */
+static void sync_dir(const char *path) {
+  const char *slash = strrchr(path, '/');
+  char *dir = slash ? strndup(path, (size_t)(slash - path) + 1) : strdup(".");
+  if (!dir) return;
+  int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    (void)fsync(fd);
+    close(fd);
+  }
+  free(dir);
+}
+
+int tsgi_write_atomic(const char *path, int (*fill)(FILE *f, void *ctx), void *ctx) {
+  size_t size = strlen(path) + 64;
+  char *tmp = malloc(size);
+  if (!tmp) return ENOMEM;
+  int fd = create_temp(path, tmp, size);
+  if (fd < 0) {
+    int e = errno;
+    free(tmp);
+    return e;
+  }
+  FILE *f = fdopen(fd, "w");
+  if (!f) {
+    int e = errno;
+    close(fd);
+    unlink(tmp);
+    free(tmp);
+    return e;
+  }
+  errno = 0;
+  int e = fill(f, ctx) ? (errno ? errno : EIO) : 0;
+  if (!e && (fflush(f) || ferror(f))) e = errno ? errno : EIO;
+  if (!e && fsync(fd)) e = errno;
+  if (fclose(f) && !e) e = errno ? errno : EIO;
+  if (!e && rename(tmp, path)) e = errno;
+  if (e)
+    unlink(tmp);
+  else
+    sync_dir(path);
+  free(tmp);
+  return e;
+}
+
 /* JSON number, or null for non-finite values. */
 static void jnum(FILE *f, double v) {
   if (isfinite(v))
@@ -77,7 +148,7 @@ static void jnum(FILE *f, double v) {
     fputs("null", f);
 }
 
-static void jstr(FILE *f, const char *s) {
+void tsgi_json_string(FILE *f, const char *s) {
   fputc('"', f);
   for (; s && *s; s++) {
     unsigned char c = (unsigned char)*s;
@@ -120,26 +191,33 @@ static void jints(FILE *f, const int *v, int n) {
   fputc(']', f);
 }
 
-int tsgi_summary_write(const char *path, const tsgi_summary *s) {
-  char tmp[4096];
-  if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) return -1;
-  FILE *f = fopen(tmp, "w");
-  if (!f) return -1;
+static int summary_fill(FILE *f, void *ctx) {
+  const tsgi_summary *s = ctx;
   const tsg_energy *e0 = &s->e0, *e1 = &s->e1;
   double works = e1->work_damping + e1->work_fluid + e1->work_ground + e1->work_friction;
   fputs("{\n  \"format\": \"tsgflow-summary/1\",\n  \"status\": ", f);
-  jstr(f, s->status);
+  tsgi_json_string(f, s->status);
   fputs(",\n  \"reason\": ", f);
   if (s->reason)
-    jstr(f, s->reason);
+    tsgi_json_string(f, s->reason);
   else
     fputs("null", f);
   fputs(",\n  \"model\": ", f);
-  jstr(f, s->model);
+  tsgi_json_string(f, s->model);
+  fputs(",\n  \"overrides\": [", f); /* --set PATH=VALUE, in order (H8) */
+  for (int i = 0; i < s->n_overrides; i++) {
+    fputs(i ? ", " : "", f);
+    tsgi_json_string(f, s->overrides[i]);
+  }
+  fputs("]", f);
+  if (s->model_hash) {
+    fputs(",\n  \"model_hash\": ", f);
+    tsgi_json_string(f, s->model_hash);
+  }
   fprintf(f, ",\n  \"version\": \"%s\",\n  \"method\": ", tsg_version());
-  jstr(f, s->method);
+  tsgi_json_string(f, s->method);
   fputs(",\n  \"solver\": ", f);
-  jstr(f, s->solver);
+  tsgi_json_string(f, s->solver);
   fputs(",\n  \"rtol\": ", f);
   jnum(f, s->options.rtol);
   fputs(",\n  \"atol\": ", f);
@@ -180,12 +258,63 @@ int tsgi_summary_write(const char *path, const tsgi_summary *s) {
   jenergy(f, "energy_initial", e0);
   jenergy(f, "energy_final", e1);
   fputs("  \"units\": {\"time\": \"s\", \"length\": \"m\", \"energy\": \"J\"}\n}\n", f);
-  int bad = ferror(f);
-  bad |= fflush(f);
-  bad |= fclose(f);
-  if (bad || rename(tmp, path)) {
-    remove(tmp);
-    return -1;
+  return ferror(f) ? -1 : 0;
+}
+
+/* Rewrite @p path in place, within its present size (padded with spaces): when the disk
+   is full a new file cannot be written, but the blocks of the old one are there. */
+static int rewrite_in_place(const char *path, int (*fill)(FILE *, void *), void *ctx) {
+  char *mem = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&mem, &n);
+  if (!m) return -1;
+  int bad = fill(m, ctx);
+  bad |= fclose(m);
+  int fd = bad ? -1 : open(path, O_WRONLY | O_NOFOLLOW | O_CLOEXEC);
+  struct stat sb;
+  if (fd < 0 || fstat(fd, &sb) || !S_ISREG(sb.st_mode) || (size_t)sb.st_size < n) bad = 1;
+  if (!bad) {
+    char *pad = malloc((size_t)sb.st_size);
+    bad = !pad;
+    if (pad) {
+      memset(pad, ' ', (size_t)sb.st_size);
+      memcpy(pad, mem, n);
+      pad[sb.st_size - 1] = '\n';
+      bad = pwrite(fd, pad, (size_t)sb.st_size, 0) != (ssize_t)sb.st_size || fsync(fd);
+      free(pad);
+    }
   }
-  return 0;
+  if (fd >= 0) close(fd);
+  free(mem);
+  return bad ? -1 : 0;
+}
+
+int tsgi_summary_write(const char *path, const tsgi_summary *s) {
+  int e = tsgi_write_atomic(path, summary_fill, (void *)s);
+  if (e == ENOSPC || e == EFBIG || e == EDQUOT)
+    return rewrite_in_place(path, summary_fill, (void *)s);
+  return e ? -1 : 0;
+}
+
+/* fill, then pad with spaces to at least `reserve` bytes (trailing white space is valid
+   JSON): the room a later rewrite_in_place() may use */
+typedef struct {
+  int (*fill)(FILE *, void *);
+  void *ctx;
+  long reserve;
+} reserve_ctx;
+
+static int reserve_fill(FILE *f, void *ctx) {
+  const reserve_ctx *r = ctx;
+  if (r->fill(f, r->ctx)) return -1;
+  for (long k = ftell(f); k >= 0 && k < r->reserve - 1; k++)
+    fputc(' ', f);
+  fputc('\n', f);
+  return ferror(f) ? -1 : 0;
+}
+
+int tsgi_write_reserved(const char *path, int (*fill)(FILE *f, void *ctx), void *ctx,
+                        long reserve) {
+  reserve_ctx r = {fill, ctx, reserve};
+  return tsgi_write_atomic(path, reserve_fill, &r);
 }

@@ -8,8 +8,8 @@
 #     enough that reading it whole would need gigabytes; brackets inside text are not
 #     nesting;
 #  3. output directories and files that cannot be written: reported before the run
-#     starts (exit 2, no summary.json); a disk that fills up while writing
-#     trajectory.csv is reported too (not a silently truncated file and exit 0).
+#     starts (exit 2, no summary.json); a link planted at an output's name is
+#     replaced, not followed.
 bin=$1; src=$2; work=$3; pass=0; fail=0
 ok() { if "$@"; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $*"; fi; }
 note() { echo "note: $*"; }
@@ -103,13 +103,15 @@ if [ "$(id -u)" != 0 ]; then
 else
   note "running as root: the read-only directory case is skipped (root writes anyway)"
 fi
-# a full disk while writing trajectory.csv: /dev/full fails every write with ENOSPC
+# a link to /dev/full planted as trajectory.csv is replaced, not written through (a full
+# disk itself: tests/cli/rundir.sh)
 if [ -c /dev/full ]; then
   mkdir disk-full && ln -s /dev/full disk-full/trajectory.csv
   "$bin" run "$pendulum" -o disk-full --quiet > disk-full.out 2> disk-full.err; rc=$?
-  ok test $rc -eq 2
-  ok grep -q "^disk-full/trajectory.csv: error: cannot write: No space left on device" disk-full.err
-  ok grep -q '"status": "failed"' disk-full/summary.json
+  ok test $rc -eq 0
+  ok test -f disk-full/trajectory.csv
+  ok test ! -L disk-full/trajectory.csv
+  ok grep -q '"status": "ok"' disk-full/summary.json
 fi
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
