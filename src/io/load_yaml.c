@@ -19,6 +19,7 @@
  * "FILE:LINE:COL: error: MESSAGE" in the caller's buffer.
  */
 #include "tsgflow.h"
+#include "ytree.h"
 
 #include <errno.h>
 #include <libfyaml.h>
@@ -40,21 +41,6 @@
 
 /* ---- the tree --------------------------------------------------------------------- */
 
-enum { Y_SCALAR, Y_SEQ, Y_MAP };
-
-typedef struct ynode {
-  struct ynode *next; /* next sibling */
-  union {
-    struct ynode *first; /* collection: list items, or mapping keys and values alternating */
-    const char *text;    /* scalar: its text, not NUL-terminated (in the input or the arena) */
-  } u;
-  unsigned len;        /* scalar: text length; collection: number of children */
-  int line, col;       /* 1-based position of the node's first character */
-  unsigned char kind;  /* Y_SCALAR, Y_SEQ or Y_MAP */
-  unsigned char plain; /* scalar: plain style, so it may be a number, a boolean or null */
-  unsigned char flow;  /* collection: flow style, [..] or {..} */
-  unsigned char block; /* scalar: a block scalar (| or >), whose text is not kept */
-} ynode;
 
 typedef struct chunk {
   struct chunk *next;
@@ -1504,7 +1490,23 @@ static int ends_with_json(const char *path) {
          lower(e[4]) == 'n';
 }
 
+/* A NUL-terminated copy of a caller's text (tsg_model_load_ex), within the size limit. */
+static tsg_status copy_text(loader *L, const char *text, size_t n, char **out, size_t *out_len) {
+  if (n > LOAD_MAX_BYTES)
+    return fail_pos(L, TSG_ERR_TOO_LARGE, 0, 0, "the text is too large (the limit is 64 MiB)");
+  if (!(*out = malloc(n + 1))) return fail_pos(L, TSG_ERR_NOMEM, 0, 0, "out of memory");
+  memcpy(*out, text, n);
+  (*out)[n] = 0;
+  *out_len = n;
+  return TSG_OK;
+}
+
 tsg_status tsg_model_load(const char *path, tsg_model **out, char *err, size_t err_size) {
+  return tsgi_model_load(path, NULL, 0, NULL, out, err, err_size);
+}
+
+tsg_status tsgi_model_load(const char *path, const char *text, size_t text_len,
+                           tsgi_overrides *ov, tsg_model **out, char *err, size_t err_size) {
   if (err && err_size) err[0] = 0;
   if (out) *out = NULL;
   if (!path || !out) {
@@ -1519,14 +1521,15 @@ tsg_status tsg_model_load(const char *path, tsg_model **out, char *err, size_t e
 
   char *buf = NULL;
   size_t len = 0;
-  if (read_all(&L, &buf, &len)) return L.st;
+  if (text ? copy_text(&L, text, text_len, &buf, &len) : read_all(&L, &buf, &len)) return L.st;
 
   /* numbers are read with strtod: make its decimal point '.', whatever the caller's
      locale (per thread, so other threads are not affected) */
   locale_t cloc = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
   locale_t prev = cloc ? uselocale(cloc) : (locale_t)0;
 
-  if (!check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path))) {
+  if (!check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path)) &&
+      !(ov && (L.st = tsgi_overrides_apply(ov, &L.root)) != TSG_OK)) {
     tsg_status st = tsg_model_create(&L.m);
     if (st)
       fail_pos(&L, st, 0, 0, "%s", st == TSG_ERR_NOMEM ? "out of memory" : tsg_status_string(st));
