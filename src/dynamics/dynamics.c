@@ -13,47 +13,64 @@
  *  - LU: the square A by LAPACK dgesvx (equilibrated, pivoted, with a condition estimate);
  *  - Π:  the paper's Π = A Aᵀ (eq. 62-63) by Cholesky, x = Aᵀ Π⁻¹ φ;
  *  - sparse: eliminating n̈ = M⁻¹φ + G Pᵀ tc with G = M⁻¹D (per bar, symmetric positive
- *    semi-definite), the condition P n̈ = 0 gives (P G Pᵀ) tc = −P M⁻¹ φ, an np×np sparse
- *    system factorised by KLU (symbolic analysis once, numeric factorisation per call).
+ *    semi-definite), the condition P n̈ = 0 gives (P G Pᵀ) tc = −P M⁻¹ φ, an np×np
+ *    symmetric positive definite system (for independent constraints) factorised as
+ *    L D Lᵀ (sparse_ldl.c: AMD ordering and symbolic analysis once; per call a numeric
+ *    factorisation that divides once per row). S is assembled in place: each bar adds its
+ *    12 × 12 block of G, as four 3×3 blocks, through precomputed (slot, entry) terms into
+ *    the upper triangle.
  * All three give the same n̈ = P⊥ n̈c; the reduced accelerations are P⊥ᵀ n̈.
- * TSG_SOLVER_AUTO takes the sparse path for every constrained model: its cost is linear
- * in the number of bars and it is already ~18 times cheaper than the dense LU on the
- * 3-bar prism (docs/numerics.md, bench/). The dense paths stay for checks and for their
- * condition estimates.
+ * TSG_SOLVER_AUTO takes the sparse path for every constrained model (linear in the
+ * number of bars, and the cheapest from 3 bars on; docs/benchmarks.md). The dense paths
+ * stay for checks and for their condition estimates.
+ *
+ * One evaluation is a sequence of stages (tsgi_dyn_eval): geometry (b, ḃ, 1/l², ω per
+ * bar, computed once) → string forces (with the constant loads and the ground, forces.c)
+ * → fluid (fR, τR per bar) → external torques (joint friction) → per-bar right-hand sides
+ * and unconstrained accelerations → constrained solve → powers. Every buffer is allocated
+ * by tsgi_dyn_create; an evaluation allocates nothing. Divisions by constants (bar masses)
+ * are done once there too.
  */
 #include "dynamics/dynamics.h"
 
-#include <klu.h>
+#include <dlfcn.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "core/vec3.h"
+#include "dynamics/sparse_ldl.h"
 #include "fluid/fluid.h"
+
+/* Dense paths (LU, Π): the paper's A and LAPACK's work arrays. */
+typedef struct {
+  double *A, *AF, *phi, *x, *Rs, *Cs, *Pi, *work;
+  lapack_int *ipiv, *iwork;
+} dense_ws;
+
+/* Sparse path: S = P G Pᵀ and the terms that assemble it. */
+typedef struct {
+  tsgi_ldl *ldl;
+  int *term_start;          /* nb + 1: the assembly terms of each bar */
+  int *term_split;          /* nb: bar i's terms before it store (first visit), after add */
+  int *term_slot;           /* value slot of each term */
+  unsigned char *term_code; /* entry of the bar's signed G blocks (bar_G_blocks) */
+} sparse_ws;
 
 struct tsgi_dyn {
   const tsg_model *m;
   const double *l0; /* string rest lengths (the model's, or an actuated copy) */
   tsg_solver solver;
   int nb, nc, nr, np;
-  double *f, *omega, *tau, *tau_fluid, *fR, *Fr, *Fb, *acc, *fc;
-  double *tc;
+  double *inv_mb, *inv_mt;                        /* per bar: 1/mb and 1/(mb + mA) */
+  double *b, *bd, *inv_l2, *omega;                /* geometry of the evaluation, per bar */
+  double *f, *tau, *fR, *Fr, *Fb, *acc, *fc, *tc; /* stage outputs */
   tsgi_power power;
   double rcond;
-  /* rows of P touching each bar (CSR) */
-  int *bar_row_start, *bar_rows;
-  /* dense paths */
-  double *A, *AF, *phi, *x, *Rs, *Cs, *Pi;
-  int *ipiv;
-  /* sparse path */
-  int nnz;
-  int *Sp, *Si, *slot_start, *slots;
-  signed char *row_loc; /* 2 per (bar, row) entry: local coordinate of plus / minus, or −1 */
-  double *Sx, *rhs;
-  klu_symbolic *sym;
-  klu_numeric *num;
-  klu_common common;
+  int *bar_row_start, *bar_rows; /* rows of P touching each bar (CSR) */
+  dense_ws dn;
+  sparse_ws sp;
 };
 
 void tsgi_expand(const tsg_model *m, const double *q, double *n, int velocity) {
@@ -63,14 +80,15 @@ void tsgi_expand(const tsg_model *m, const double *q, double *n, int velocity) {
   }
 }
 
-void tsgi_reduce(const tsg_model *m, const double *n, double *q, int velocity) {
+/* Free classes hold no fixed part (P†d vanishes on them): positions and velocities
+   reduce alike. */
+void tsgi_reduce(const tsg_model *m, const double *n, double *q) {
   for (int k = 0; k < m->nr; k++) {
     double s = 0;
     for (int p = m->class_start[k]; p < m->class_start[k + 1]; p++)
       s += n[m->class_coords[p]];
     q[k] = s * m->class_w[k];
   }
-  (void)velocity; /* free classes hold no fixed part: P†d vanishes on them */
 }
 
 tsg_solver tsgi_dyn_solver(const tsgi_dyn *d) {
@@ -82,6 +100,9 @@ const double *tsgi_dyn_tc(const tsgi_dyn *d) {
 tsgi_power tsgi_dyn_power(const tsgi_dyn *d) {
   return d->power;
 }
+long tsgi_dyn_factor_nnz(const tsgi_dyn *d) {
+  return d->sp.ldl ? tsgi_ldl_factor_nnz(d->sp.ldl) : 0;
+}
 double tsgi_dyn_rcond(const tsgi_dyn *d) {
   return d->rcond;
 }
@@ -89,143 +110,252 @@ double tsgi_dyn_rcond(const tsgi_dyn *d) {
 void tsgi_dyn_destroy(tsgi_dyn **pd) {
   if (!pd || !*pd) return;
   tsgi_dyn *d = *pd;
-  free(d->f);
-  free(d->omega);
-  free(d->tau);
-  free(d->tau_fluid);
-  free(d->fR);
-  free(d->Fr);
-  free(d->Fb);
-  free(d->acc);
-  free(d->fc);
-  free(d->tc);
+  double *bufs[] = {d->inv_mb, d->inv_mt, d->b,     d->bd,     d->inv_l2, d->omega,
+                    d->f,      d->tau,    d->fR,    d->Fr,     d->Fb,     d->acc,
+                    d->fc,     d->tc,     d->dn.A,  d->dn.AF,  d->dn.phi, d->dn.x,
+                    d->dn.Rs,  d->dn.Cs,  d->dn.Pi, d->dn.work};
+  for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++)
+    free(bufs[k]);
   free(d->bar_row_start);
   free(d->bar_rows);
-  free(d->A);
-  free(d->AF);
-  free(d->phi);
-  free(d->x);
-  free(d->Rs);
-  free(d->Cs);
-  free(d->Pi);
-  free(d->ipiv);
-  free(d->Sp);
-  free(d->Si);
-  free(d->slot_start);
-  free(d->slots);
-  free(d->row_loc);
-  free(d->Sx);
-  free(d->rhs);
-  if (d->num) klu_free_numeric(&d->num, &d->common);
-  if (d->sym) klu_free_symbolic(&d->sym, &d->common);
+  free(d->dn.ipiv);
+  free(d->dn.iwork);
+  free(d->sp.term_start);
+  free(d->sp.term_split);
+  free(d->sp.term_slot);
+  free(d->sp.term_code);
+  tsgi_ldl_destroy(&d->sp.ldl);
   free(d);
   *pd = NULL;
 }
 
-/* Sparsity of S = P G Pᵀ: rows a, b interact when they touch a common bar. Built in time
- * linear in the number of (bar, row, row) triples: the rows of each column are gathered
- * bar by bar and sorted in place (a column holds a handful of rows), so the pattern is the
- * same sorted CSC a global sort of the pairs would give. */
-static tsg_status build_sparse(tsgi_dyn *d) {
+/* ---- set-up ------------------------------------------------------------------------- */
+
+/* OpenBLAS runs its dense kernels single-threaded unless TSG_BLAS_THREADS asks for more
+ * (or OPENBLAS_NUM_THREADS is set): the dense solves here are small, and a second BLAS
+ * thread only spins beside the integrator. Looked up at run time, so another BLAS works
+ * unchanged. */
+static void blas_threads_once(void) {
+  static int done = 0;
+  if (done || getenv("OPENBLAS_NUM_THREADS")) return;
+  done = 1;
+  const char *want = getenv("TSG_BLAS_THREADS");
+  int n = want ? atoi(want) : 1;
+  void *self = dlopen(NULL, RTLD_LAZY);
+  void *sym = self ? dlsym(self, "openblas_set_num_threads") : NULL;
+  if (sym && n >= 1) {
+    void (*set)(int);
+    memcpy(&set, &sym, sizeof set);
+    set(n);
+  }
+  if (self) dlclose(self);
+}
+
+/* Rows of P touching each bar (CSR by bar). */
+static tsg_status build_bar_rows(tsgi_dyn *d) {
   const tsg_model *m = d->m;
-  const int nb = d->nb, np = d->np;
-  long npairs = 0;
-  for (int i = 0; i < nb; i++) {
-    long k = d->bar_row_start[i + 1] - d->bar_row_start[i];
-    npairs += k * k;
-  }
-  if (npairs > 2147483647L) return TSG_ERR_TOO_LARGE;
-  int nent = d->bar_row_start[nb];
-  d->slot_start = malloc(sizeof(int) * ((size_t)nb + 1));
-  d->slots = malloc(sizeof(int) * (size_t)(npairs + 1));
-  d->row_loc = malloc(2 * ((size_t)nent + 1));
-  d->Sp = calloc((size_t)np + 1, sizeof(int));
-  d->rhs = malloc(sizeof(double) * ((size_t)np + 1));
-  /* candidate rows of each column, with duplicates: column b gets, for every bar that row
-     b touches, the rows touching that bar */
-  int *cstart = calloc((size_t)np + 1, sizeof(int)), *cfill = NULL, *crow = NULL;
-  if (!d->slot_start || !d->slots || !d->row_loc || !d->Sp || !d->rhs || !cstart) {
-    free(cstart);
+  d->bar_row_start = calloc((size_t)d->nb + 1, sizeof(int));
+  d->bar_rows = malloc(sizeof(int) * 2 * ((size_t)d->np + 1));
+  int *fill = calloc((size_t)d->nb + 1, sizeof(int));
+  if (!d->bar_row_start || !d->bar_rows || !fill) {
+    free(fill);
     return TSG_ERR_NOMEM;
   }
-  for (int i = 0; i < nb; i++) {
-    int k = d->bar_row_start[i + 1] - d->bar_row_start[i];
-    for (int s = d->bar_row_start[i]; s < d->bar_row_start[i + 1]; s++)
-      cstart[d->bar_rows[s] + 1] += k;
-  }
-  for (int b = 0; b < np; b++)
-    cstart[b + 1] += cstart[b];
-  cfill = malloc(sizeof(int) * ((size_t)np + 1));
-  crow = malloc(sizeof(int) * (size_t)(npairs + 1));
-  if (!cfill || !crow) {
-    free(cstart);
-    free(cfill);
-    free(crow);
-    return TSG_ERR_NOMEM;
-  }
-  memcpy(cfill, cstart, sizeof(int) * (size_t)np);
-  for (int i = 0; i < nb; i++)
-    for (int s = d->bar_row_start[i]; s < d->bar_row_start[i + 1]; s++) {
-      int b = d->bar_rows[s];
-      for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++)
-        crow[cfill[b]++] = d->bar_rows[p];
-    }
-  /* sort each column's rows (insertion sort: few per column) and drop duplicates */
-  long nnz = 0;
-  for (int b = 0; b < np; b++) {
-    int lo = cstart[b], hi = cstart[b + 1];
-    for (int x = lo + 1; x < hi; x++) {
-      int v = crow[x], y = x - 1;
-      while (y >= lo && crow[y] > v) {
-        crow[y + 1] = crow[y];
-        y--;
+  for (int pass = 0; pass < 2; pass++) {
+    for (int a = 0; a < d->np; a++) {
+      int ba = m->prow[a].plus / 6, bm = m->prow[a].minus >= 0 ? m->prow[a].minus / 6 : -1;
+      if (pass == 0) {
+        d->bar_row_start[ba + 1]++;
+        if (bm >= 0 && bm != ba) d->bar_row_start[bm + 1]++;
+      } else {
+        d->bar_rows[d->bar_row_start[ba] + fill[ba]++] = a;
+        if (bm >= 0 && bm != ba) d->bar_rows[d->bar_row_start[bm] + fill[bm]++] = a;
       }
-      crow[y + 1] = v;
+    }
+    if (pass == 0)
+      for (int i = 0; i < d->nb; i++)
+        d->bar_row_start[i + 1] += d->bar_row_start[i];
+  }
+  free(fill);
+  return TSG_OK;
+}
+
+/* Upper triangle of the pattern of S = P G Pᵀ by columns: rows a ≤ b interact when they
+ * touch a common bar. Linear in the number of (bar, row, row) triples: each column's
+ * rows are gathered bar by bar, sorted in place (a handful per column), duplicates
+ * dropped. */
+static tsg_status schur_pattern(const tsgi_dyn *d, int **Sp_out, int **Si_out) {
+  const int nb = d->nb, np = d->np;
+  const int *rs = d->bar_row_start, *rows = d->bar_rows;
+  long npairs = 0;
+  for (int i = 0; i < nb; i++)
+    npairs += (long)(rs[i + 1] - rs[i]) * (rs[i + 1] - rs[i]);
+  if (npairs > 2147483647L) return TSG_ERR_TOO_LARGE;
+  int *Sp = calloc((size_t)np + 1, sizeof(int)), *fill = malloc(sizeof(int) * ((size_t)np + 1));
+  int *Si = malloc(sizeof(int) * (size_t)(npairs + 1));
+  if (!Sp || !fill || !Si) {
+    free(Sp);
+    free(fill);
+    free(Si);
+    return TSG_ERR_NOMEM;
+  }
+  for (int i = 0; i < nb; i++)
+    for (int s = rs[i]; s < rs[i + 1]; s++)
+      for (int p = rs[i]; p < rs[i + 1]; p++)
+        if (rows[p] <= rows[s]) Sp[rows[s] + 1]++;
+  for (int b = 0; b < np; b++)
+    Sp[b + 1] += Sp[b];
+  memcpy(fill, Sp, sizeof(int) * (size_t)np);
+  for (int i = 0; i < nb; i++)
+    for (int s = rs[i]; s < rs[i + 1]; s++)
+      for (int p = rs[i]; p < rs[i + 1]; p++)
+        if (rows[p] <= rows[s]) Si[fill[rows[s]]++] = rows[p];
+  int nnz = 0, lo = 0;
+  for (int b = 0; b < np; b++) {
+    const int hi = Sp[b + 1];           /* column b's candidates are [lo, hi), compacted to nnz */
+    for (int x = lo + 1; x < hi; x++) { /* insertion sort */
+      int v = Si[x], y = x - 1;
+      for (; y >= lo && Si[y] > v; y--)
+        Si[y + 1] = Si[y];
+      Si[y + 1] = v;
     }
     for (int x = lo; x < hi; x++)
-      if (x == lo || crow[x] != crow[x - 1]) crow[nnz++] = crow[x];
-    d->Sp[b + 1] = (int)nnz;
+      if (x == lo || Si[x] != Si[x - 1]) Si[nnz++] = Si[x];
+    Sp[b + 1] = nnz;
+    lo = hi;
   }
-  free(cstart);
-  free(cfill);
-  d->nnz = (int)nnz;
-  d->Si = malloc(sizeof(int) * (size_t)(nnz + 1));
-  d->Sx = malloc(sizeof(double) * (size_t)(nnz + 1));
-  if (!d->Si || !d->Sx) {
-    free(crow);
+  free(fill);
+  *Sp_out = Sp;
+  *Si_out = Si;
+  return TSG_OK;
+}
+
+/* Local coordinate (0..5) of coordinate c on bar i, or −1. */
+static int local_coord(int c, int i) {
+  return c >= 0 && c / 6 == i ? c - 6 * i : -1;
+}
+
+/* The terms of bar i's contribution to S (count only, with slot NULL). Entry (a, b) of S
+ * gets, for each pair of signed coordinates (±, la) of row a and (±, lb) of row b on the
+ * bar, ± G[la][lb]; the code names that entry among the bar's 72 signed block entries. */
+static int bar_terms(const tsgi_dyn *d, int i, int *slot, unsigned char *code) {
+  const int *rows = d->bar_rows;
+  int q = 0;
+  for (int s = d->bar_row_start[i]; s < d->bar_row_start[i + 1]; s++)
+    for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
+      if (rows[p] > rows[s]) continue; /* the upper triangle: each pair once */
+      const tsg_prow *ra = &d->m->prow[rows[p]], *rb = &d->m->prow[rows[s]];
+      const int la[2] = {local_coord(ra->plus, i), local_coord(ra->minus, i)};
+      const int lb[2] = {local_coord(rb->plus, i), local_coord(rb->minus, i)};
+      int where = slot ? tsgi_ldl_slot(d->sp.ldl, rows[p], rows[s]) : 0;
+      for (int sa = 0; sa < 2; sa++)
+        for (int sb = 0; sb < 2; sb++) {
+          if (la[sa] < 0 || lb[sb] < 0) continue;
+          if (slot) {
+            int blk = 2 * (la[sa] / 3) + lb[sb] / 3, rc = 3 * (la[sa] % 3) + lb[sb] % 3;
+            slot[q] = where;
+            code[q] = (unsigned char)(9 * blk + rc + (sa != sb ? 36 : 0));
+          }
+          q++;
+        }
+    }
+  return q;
+}
+
+/* Order each bar's terms: first those that visit their slot first (in bar order), which
+ * store, then the others, which add; S needs no clearing before assembly. */
+static tsg_status split_terms(tsgi_dyn *d) {
+  sparse_ws *w = &d->sp;
+  const int nnz = tsgi_ldl_nnz(w->ldl);
+  char *seen = calloc((size_t)nnz + 1, 1);
+  w->term_split = malloc(sizeof(int) * ((size_t)d->nb + 1));
+  if (!seen || !w->term_split) {
+    free(seen);
     return TSG_ERR_NOMEM;
   }
-  memcpy(d->Si, crow, sizeof(int) * (size_t)nnz);
-  free(crow);
-  /* slot of each (bar, a, b) entry, in the order the assembly loops visit them */
-  long q = 0;
-  for (int i = 0; i < nb; i++) {
-    d->slot_start[i] = (int)q;
-    for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++)
-      for (int s = d->bar_row_start[i]; s < d->bar_row_start[i + 1]; s++) {
-        int a = d->bar_rows[p], b = d->bar_rows[s];
-        int lo = d->Sp[b], hi = d->Sp[b + 1] - 1;
-        while (lo < hi) {
-          int mid = (lo + hi) / 2;
-          if (d->Si[mid] < a)
-            lo = mid + 1;
-          else
-            hi = mid;
-        }
-        d->slots[q++] = lo;
-      }
-    /* where each row meets this bar: local coordinates of its +1 and −1 entries */
-    for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
-      const tsg_prow *r = &m->prow[d->bar_rows[p]];
-      int cp = r->plus, cm = r->minus;
-      d->row_loc[2 * p] = (signed char)(cp >= 0 && cp / 6 == i ? cp - 6 * i : -1);
-      d->row_loc[2 * p + 1] = (signed char)(cm >= 0 && cm / 6 == i ? cm - 6 * i : -1);
+  for (int i = 0; i < d->nb; i++) {
+    int lo = w->term_start[i], hi = w->term_start[i + 1], k = lo;
+    for (int t = lo; t < hi; t++) {
+      if (seen[w->term_slot[t]]) continue;
+      seen[w->term_slot[t]] = 1;
+      int sl = w->term_slot[t]; /* move term t to position k, keeping the others in order */
+      unsigned char cd = w->term_code[t];
+      memmove(w->term_slot + k + 1, w->term_slot + k, sizeof(int) * (size_t)(t - k));
+      memmove(w->term_code + k + 1, w->term_code + k, (size_t)(t - k));
+      w->term_slot[k] = sl;
+      w->term_code[k++] = cd;
     }
+    w->term_split[i] = k;
   }
-  d->slot_start[nb] = (int)q;
-  klu_defaults(&d->common);
-  d->sym = klu_analyze(np, d->Sp, d->Si, &d->common);
-  if (!d->sym) return TSG_ERR_NOMEM;
+  free(seen);
+  return TSG_OK;
+}
+
+static tsg_status build_sparse(tsgi_dyn *d) {
+  int *Sp = NULL, *Si = NULL;
+  tsg_status st = schur_pattern(d, &Sp, &Si);
+  if (!st) st = tsgi_ldl_analyze(d->np, Sp, Si, &d->sp.ldl);
+  free(Sp);
+  free(Si);
+  if (st) return st;
+  sparse_ws *w = &d->sp;
+  w->term_start = calloc((size_t)d->nb + 1, sizeof(int));
+  if (!w->term_start) return TSG_ERR_NOMEM;
+  long nt = 0;
+  for (int i = 0; i < d->nb; i++) {
+    w->term_start[i] = (int)nt;
+    nt += bar_terms(d, i, NULL, NULL);
+    if (nt > 2147483647L) return TSG_ERR_TOO_LARGE;
+  }
+  w->term_start[d->nb] = (int)nt;
+  w->term_slot = malloc(sizeof(int) * (size_t)(nt + 1));
+  w->term_code = malloc((size_t)nt + 1);
+  if (!w->term_slot || !w->term_code) return TSG_ERR_NOMEM;
+  for (int i = 0; i < d->nb; i++)
+    bar_terms(d, i, w->term_slot + w->term_start[i], w->term_code + w->term_start[i]);
+  for (long t = 0; t < nt; t++)
+    if (w->term_slot[t] < 0) return TSG_ERR_STATE; /* not in the pattern: cannot happen */
+  return split_terms(d);
+}
+
+static tsg_status build_dense(tsgi_dyn *d) {
+  size_t nc = (size_t)d->nc;
+  double ncd = (double)nc;
+  if (ncd * ncd * 8.0 * 3 > 4e9) return TSG_ERR_TOO_LARGE; /* dense paths are for small models */
+  dense_ws *w = &d->dn;
+  w->A = malloc(sizeof(double) * nc * nc);
+  w->AF = malloc(sizeof(double) * nc * nc);
+  w->phi = malloc(sizeof(double) * nc);
+  w->x = malloc(sizeof(double) * nc);
+  w->Rs = malloc(sizeof(double) * nc);
+  w->Cs = malloc(sizeof(double) * nc);
+  w->work = malloc(sizeof(double) * 4 * nc);
+  w->ipiv = malloc(sizeof(lapack_int) * nc);
+  w->iwork = malloc(sizeof(lapack_int) * nc);
+  if (d->solver == TSG_SOLVER_PI) w->Pi = malloc(sizeof(double) * nc * nc);
+  if (!w->A || !w->AF || !w->phi || !w->x || !w->Rs || !w->Cs || !w->work || !w->ipiv ||
+      !w->iwork || (d->solver == TSG_SOLVER_PI && !w->Pi))
+    return TSG_ERR_NOMEM;
+  return TSG_OK;
+}
+
+/* Per-bar buffers and the constants 1/mb, 1/(mb + mA). */
+static tsg_status alloc_bars(tsgi_dyn *d) {
+  const size_t nc = (size_t)d->nc, n3 = 3 * (size_t)d->nb, nb = (size_t)d->nb + 1;
+  double **six[] = {&d->f, &d->acc, &d->fc};
+  double **three[] = {&d->b, &d->bd, &d->omega, &d->tau, &d->fR, &d->Fr, &d->Fb};
+  double **one[] = {&d->inv_mb, &d->inv_mt, &d->inv_l2};
+  for (size_t k = 0; k < 3; k++)
+    if (!(*six[k] = calloc(nc + 1, sizeof(double)))) return TSG_ERR_NOMEM;
+  for (size_t k = 0; k < 7; k++)
+    if (!(*three[k] = calloc(n3 + 1, sizeof(double)))) return TSG_ERR_NOMEM;
+  for (size_t k = 0; k < 3; k++)
+    if (!(*one[k] = calloc(nb, sizeof(double)))) return TSG_ERR_NOMEM;
+  if (!(d->tc = calloc((size_t)d->np + 1, sizeof(double)))) return TSG_ERR_NOMEM;
+  for (int i = 0; i < d->nb; i++) {
+    d->inv_mb[i] = 1.0 / d->m->mb[i];
+    d->inv_mt[i] = 1.0 / (d->m->mb[i] + d->m->mA[i]);
+  }
   return TSG_OK;
 }
 
@@ -233,6 +363,7 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   if (!m || !out) return TSG_ERR_ARG;
   *out = NULL;
   if (!m->finalized) return TSG_ERR_STATE;
+  blas_threads_once();
   tsgi_dyn *d = calloc(1, sizeof *d);
   if (!d) return TSG_ERR_NOMEM;
   d->m = m;
@@ -246,66 +377,9 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   else if (solver == TSG_SOLVER_AUTO)
     solver = TSG_SOLVER_SPARSE; /* fastest at every size */
   d->solver = solver;
-  size_t nc = (size_t)d->nc, n3 = 3 * (size_t)d->nb;
-  d->f = malloc(sizeof(double) * nc);
-  d->acc = malloc(sizeof(double) * nc);
-  d->fc = malloc(sizeof(double) * nc);
-  d->omega = malloc(sizeof(double) * n3);
-  d->tau = malloc(sizeof(double) * n3);
-  d->tau_fluid = malloc(sizeof(double) * n3);
-  d->fR = malloc(sizeof(double) * n3);
-  d->Fr = malloc(sizeof(double) * n3);
-  d->Fb = malloc(sizeof(double) * n3);
-  d->tc = calloc((size_t)d->np + 1, sizeof(double));
-  tsg_status st = TSG_OK;
-  if (!d->f || !d->acc || !d->fc || !d->omega || !d->tau || !d->tau_fluid || !d->fR || !d->Fr ||
-      !d->Fb || !d->tc)
-    st = TSG_ERR_NOMEM;
-  if (!st && d->np > 0) {
-    /* rows touching each bar */
-    d->bar_row_start = calloc((size_t)d->nb + 1, sizeof(int));
-    d->bar_rows = malloc(sizeof(int) * 2 * ((size_t)d->np + 1));
-    if (!d->bar_row_start || !d->bar_rows)
-      st = TSG_ERR_NOMEM;
-    else {
-      for (int a = 0; a < d->np; a++) {
-        int ba = m->prow[a].plus / 6, bm = m->prow[a].minus >= 0 ? m->prow[a].minus / 6 : -1;
-        d->bar_row_start[ba + 1]++;
-        if (bm >= 0 && bm != ba) d->bar_row_start[bm + 1]++;
-      }
-      for (int i = 0; i < d->nb; i++)
-        d->bar_row_start[i + 1] += d->bar_row_start[i];
-      int *fill = calloc((size_t)d->nb + 1, sizeof(int));
-      if (!fill)
-        st = TSG_ERR_NOMEM;
-      else {
-        for (int a = 0; a < d->np; a++) {
-          int ba = m->prow[a].plus / 6, bm = m->prow[a].minus >= 0 ? m->prow[a].minus / 6 : -1;
-          d->bar_rows[d->bar_row_start[ba] + fill[ba]++] = a;
-          if (bm >= 0 && bm != ba) d->bar_rows[d->bar_row_start[bm] + fill[bm]++] = a;
-        }
-        free(fill);
-      }
-    }
-  }
-  if (!st && (solver == TSG_SOLVER_LU || solver == TSG_SOLVER_PI)) {
-    double ncd = (double)nc;
-    if (ncd * ncd * 8.0 * 3 > 4e9)
-      st = TSG_ERR_TOO_LARGE; /* dense paths are for small models */
-    else {
-      d->A = malloc(sizeof(double) * nc * nc);
-      d->AF = malloc(sizeof(double) * nc * nc);
-      d->phi = malloc(sizeof(double) * nc);
-      d->x = malloc(sizeof(double) * nc);
-      d->Rs = malloc(sizeof(double) * nc);
-      d->Cs = malloc(sizeof(double) * nc);
-      d->ipiv = malloc(sizeof(int) * nc);
-      if (solver == TSG_SOLVER_PI) d->Pi = malloc(sizeof(double) * nc * nc);
-      if (!d->A || !d->AF || !d->phi || !d->x || !d->Rs || !d->Cs || !d->ipiv ||
-          (solver == TSG_SOLVER_PI && !d->Pi))
-        st = TSG_ERR_NOMEM;
-    }
-  }
+  tsg_status st = alloc_bars(d);
+  if (!st && d->np > 0) st = build_bar_rows(d);
+  if (!st && (solver == TSG_SOLVER_LU || solver == TSG_SOLVER_PI)) st = build_dense(d);
   if (!st && solver == TSG_SOLVER_SPARSE) st = build_sparse(d);
   if (st) {
     tsgi_dyn_destroy(&d);
@@ -315,108 +389,175 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   return TSG_OK;
 }
 
-/* Per-bar 3×3 blocks at the current geometry: m⁻¹ and 3 H/(mb+mA). */
-static void bar_blocks(const double *b, double inv_l2, double mb, double mA, double Minv[9],
-                       double H3[9]) {
-  for (int r = 0; r < 3; r++)
-    for (int c = 0; c < 3; c++) {
-      double bb = b[r] * b[c] * inv_l2, h = (r == c) - bb;
-      Minv[3 * r + c] = bb / mb + h / (mb + mA);
-      H3[3 * r + c] = 3.0 * h / (mb + mA);
-    }
+/* ---- per-bar mass algebra ------------------------------------------------------------ */
+
+/* m⁻¹ v = H v/(mb + mA) + (I − H) v/mb for bar i. */
+static inline void bar_mass_solve(const tsgi_dyn *d, int i, const double *v, double *out) {
+  const double *b = d->b + 3 * i;
+  const double s = v3_dot(b, v) * d->inv_l2[i], a = d->inv_mt[i], c = d->inv_mb[i];
+  for (int k = 0; k < 3; k++) {
+    double par = s * b[k];
+    out[k] = a * (v[k] - par) + c * par;
+  }
 }
 
 /* Node accelerations of bar i from F_r and F_b (closed form of eq. 37-38). */
-static void bar_accel(const double *b, double inv_l2, double mb, double mA, const double *Fr,
-                      const double *Fb, double *acc6) {
+static void bar_accel(const tsgi_dyn *d, int i, const double *Fr, const double *Fb, double *acc6) {
   double rdd[3], bdd[3];
-  v3_bar_mass_solve(b, inv_l2, mb, mA, Fr, rdd);
-  v3_bar_mass_solve(b, inv_l2, mb, mA, Fb, bdd);
+  bar_mass_solve(d, i, Fr, rdd);
+  bar_mass_solve(d, i, Fb, bdd);
   for (int k = 0; k < 3; k++) {
     acc6[k] = rdd[k] - 6.0 * bdd[k];     /* n1 = r − b/2, b̈ = 12 m⁻¹ F_b */
     acc6[3 + k] = rdd[k] + 6.0 * bdd[k]; /* n2 = r + b/2 */
   }
 }
 
-/* Add the constraint nodal forces fc (6 per bar) of bar i through G = M⁻¹ D. */
-static void bar_accel_from_forces(const double *b, double inv_l2, double mb, double mA,
-                                  const double *f6, double *acc6) {
-  double Fr[3], Fb[3], df[3];
-  v3_add(f6, f6 + 3, Fr);
-  v3_sub(f6 + 3, f6, df);
-  v3_perp(b, inv_l2, df, Fb);
-  v3_scale(Fb, 0.5, Fb);
-  bar_accel(b, inv_l2, mb, mA, Fr, Fb, acc6);
+/* G = M⁻¹ D of bar i as its four 3×3 blocks (n1 n1, n1 n2, n2 n1, n2 n2; row-major, 36
+ * values) followed by their negatives: with bb = b bᵀ/l², h = I − bb, a = 1/(mb + mA),
+ * c = 1/mb, G_same = c bb + 4 a h and G_other = c bb − 2 a h. */
+static void bar_G_blocks(const tsgi_dyn *d, int i, double G[72]) {
+  const double *b = d->b + 3 * i;
+  const double il2 = d->inv_l2[i], a = d->inv_mt[i], c = d->inv_mb[i];
+  for (int r = 0; r < 3; r++)
+    for (int k = r; k < 3; k++) {
+      double bb = b[r] * b[k] * il2, h = (r == k) - bb;
+      double same = c * bb + 4.0 * a * h, other = c * bb - 2.0 * a * h;
+      G[3 * r + k] = G[3 * k + r] = G[27 + 3 * r + k] = G[27 + 3 * k + r] = same;
+      G[9 + 3 * r + k] = G[9 + 3 * k + r] = G[18 + 3 * r + k] = G[18 + 3 * k + r] = other;
+    }
+  for (int k = 0; k < 36; k++)
+    G[36 + k] = -G[k];
 }
 
-/* Stage 1: forces and per-bar right-hand sides F_r, F_b; unconstrained accelerations. */
-static void bar_stage(tsgi_dyn *d, double t, const double *n, const double *nd) {
-  const tsg_model *m = d->m;
-  const int nb = d->nb;
-  memset(&d->power, 0, sizeof d->power);
-  tsgi_nodal_forces(m, d->l0, n, nd, d->f, &d->power);
-  for (int i = 0; i < nb; i++) {
-    const double *n1 = n + 6 * i, *n2 = n1 + 3, *v1 = nd + 6 * i, *v2 = v1 + 3;
-    double b[3], bd[3];
-    v3_sub(n2, n1, b);
-    v3_sub(v2, v1, bd);
-    double inv_l2 = 1.0 / v3_dot(b, b);
-    v3_cross(b, bd, d->omega + 3 * i);
-    v3_scale(d->omega + 3 * i, inv_l2, d->omega + 3 * i); /* eq. 30 */
+/* Accelerations G f6 of bar i from the constraint nodal forces f6, added to acc6. */
+static void bar_accel_add_constraint(const tsgi_dyn *d, int i, const double *f6, double *acc6) {
+  const double *b = d->b + 3 * i;
+  double Fr[3], Fb[3], df[3], add[6];
+  v3_add(f6, f6 + 3, Fr);
+  v3_sub(f6 + 3, f6, df);
+  v3_perp(b, d->inv_l2[i], df, Fb);
+  v3_scale(Fb, 0.5, Fb);
+  bar_accel(d, i, Fr, Fb, add);
+  for (int k = 0; k < 6; k++)
+    acc6[k] += add[k];
+}
+
+/* ---- stages of one evaluation ------------------------------------------------------- */
+
+/* Geometry: b, ḃ, 1/l² and ω = b × ḃ / l² (eq. 30) of every bar. */
+static void stage_geometry(tsgi_dyn *d, const double *n, const double *nd) {
+  for (int i = 0; i < d->nb; i++) {
+    double *b = d->b + 3 * i, *bd = d->bd + 3 * i, *om = d->omega + 3 * i;
+    v3_sub(n + 6 * i + 3, n + 6 * i, b);
+    v3_sub(nd + 6 * i + 3, nd + 6 * i, bd);
+    d->inv_l2[i] = 1.0 / v3_dot(b, b);
+    v3_cross(b, bd, om);
+    v3_scale(om, d->inv_l2[i], om);
   }
-  memset(d->tau, 0, sizeof(double) * 3 * (size_t)nb);
-  if (m->nfric) tsgi_friction_torques(m, d->omega, d->tau, &d->power);
-  for (int i = 0; i < nb; i++) {
-    const double *n1 = n + 6 * i, *n2 = n1 + 3, *v1 = nd + 6 * i, *v2 = v1 + 3;
-    const double *f1 = d->f + 6 * i, *f2 = f1 + 3;
-    double b[3], bd[3], r[3], rd[3];
-    v3_sub(n2, n1, b);
-    v3_sub(v2, v1, bd);
+}
+
+/* Nodal forces: strings, constant loads and the ground (forces.c). */
+static void stage_string_forces(tsgi_dyn *d, const double *n, const double *nd) {
+  memset(&d->power, 0, sizeof d->power);
+  tsgi_nodal_forces(d->m, d->l0, n, nd, d->f, &d->power);
+  memset(d->tau, 0, sizeof(double) * 3 * (size_t)d->nb);
+}
+
+/* Fluid force fR at each bar's centre and torque τR (eq. 33-35), with their power. */
+static void stage_fluid(tsgi_dyn *d, double t, const double *n, const double *nd) {
+  const tsg_model *m = d->m;
+  for (int i = 0; i < d->nb; i++) {
+    double r[3], rd[3], tf[3], *fR = d->fR + 3 * i, *om = d->omega + 3 * i;
     for (int k = 0; k < 3; k++) {
-      r[k] = 0.5 * (n1[k] + n2[k]);
-      rd[k] = 0.5 * (v1[k] + v2[k]);
+      r[k] = 0.5 * (n[6 * i + k] + n[6 * i + 3 + k]);
+      rd[k] = 0.5 * (nd[6 * i + k] + nd[6 * i + 3 + k]);
     }
-    double inv_l2 = 1.0 / v3_dot(b, b);
-    double *fR = d->fR + 3 * i, *tf = d->tau_fluid + 3 * i, *tau = d->tau + 3 * i;
-    if (m->fluid.enabled) {
-      tsgi_fluid_bar_in in = {b, bd, r, rd, d->omega + 3 * i, inv_l2, m->L[i], m->dia[i], m->mA[i]};
-      tsgi_fluid_bar(&m->fluid, m->gravity, t, &in, fR, tf);
-      d->power.fluid += v3_dot(fR, rd) + v3_dot(tf, d->omega + 3 * i);
-      v3_add(tau, tf, tau);
-    } else {
-      fR[0] = fR[1] = fR[2] = 0;
-      tf[0] = tf[1] = tf[2] = 0;
-    }
+    tsgi_fluid_bar_in in = {d->b + 3 * i, d->bd + 3 * i, r,         rd,      om,
+                            d->inv_l2[i], m->L[i],       m->dia[i], m->mA[i]};
+    tsgi_fluid_bar(&m->fluid, m->gravity, t, &in, fR, tf);
+    d->power.fluid += v3_dot(fR, rd) + v3_dot(tf, om);
+    v3_add(d->tau + 3 * i, tf, d->tau + 3 * i);
+  }
+}
+
+/* External torques on the bars: joint friction (eq. 49-50). */
+static void stage_external_torques(tsgi_dyn *d) {
+  if (d->m->nfric) tsgi_friction_torques(d->m, d->omega, d->tau, &d->power);
+}
+
+/* Per-bar right-hand sides F_r, F_b (eq. 37-38) and the unconstrained accelerations. */
+static void stage_bar_rhs(tsgi_dyn *d) {
+  const tsg_model *m = d->m;
+  const int fluid = m->fluid.enabled;
+  for (int i = 0; i < d->nb; i++) {
+    const double *f1 = d->f + 6 * i, *f2 = f1 + 3, *b = d->b + 3 * i, *bd = d->bd + 3 * i;
+    const double il2 = d->inv_l2[i];
     double *Fr = d->Fr + 3 * i, *Fb = d->Fb + 3 * i, df[3], bxt[3];
     v3_add(f1, f2, Fr);
-    v3_add(Fr, fR, Fr); /* eq. 38 */
+    if (fluid) v3_add(Fr, d->fR + 3 * i, Fr); /* eq. 38 */
     v3_sub(f2, f1, df);
-    v3_perp(b, inv_l2, df, Fb);
+    v3_perp(b, il2, df, Fb);
     v3_scale(Fb, 0.5, Fb);
-    v3_axpy(-(m->mb[i] / 12.0) * v3_dot(bd, bd) * inv_l2, b, Fb);
-    v3_cross(b, tau, bxt);
-    v3_axpy(-inv_l2, bxt, Fb); /* eq. 37 */
-    bar_accel(b, inv_l2, m->mb[i], m->mA[i], Fr, Fb, d->acc + 6 * i);
+    v3_axpy(-(m->mb[i] / 12.0) * v3_dot(bd, bd) * il2, b, Fb);
+    v3_cross(b, d->tau + 3 * i, bxt);
+    v3_axpy(-il2, bxt, Fb); /* eq. 37 */
+    bar_accel(d, i, Fr, Fb, d->acc + 6 * i);
+  }
+}
+
+/* ---- dense solves ------------------------------------------------------------------- */
+
+/* Bar i's columns of M P⊥ in the paper's A (M per bar: [m/3 m/6; m/6 m/3], eq. 66). */
+static void dense_mass_columns(tsgi_dyn *d, int i, const double mi[9]) {
+  const tsg_model *m = d->m;
+  const size_t nc = (size_t)d->nc;
+  for (int lc = 0; lc < 6; lc++) {
+    int q = m->coord_class[6 * i + lc];
+    if (q < 0) continue;
+    double w = m->class_w[q];
+    int e = lc / 3, k = lc % 3;
+    for (int e2 = 0; e2 < 2; e2++)
+      for (int r = 0; r < 3; r++)
+        d->dn.A[(size_t)q * nc + (size_t)(6 * i + 3 * e2 + r)] +=
+            w * (e2 == e ? 1.0 / 3.0 : 1.0 / 6.0) * mi[3 * r + k];
+  }
+}
+
+/* Bar i's entries of the columns −D Pᵀ: D = I − ½[Δ −Δ; −Δ Δ] (eq. 68). */
+static void dense_constraint_columns(tsgi_dyn *d, int i, const double Dl[9]) {
+  const tsg_model *m = d->m;
+  const size_t nc = (size_t)d->nc;
+  for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
+    int a2 = d->bar_rows[p];
+    const tsg_prow *row = &m->prow[a2];
+    for (int side = 0; side < 2; side++) {
+      int lc = local_coord(side == 0 ? row->plus : row->minus, i);
+      if (lc < 0) continue;
+      double sg = side == 0 ? 1.0 : -1.0;
+      int e = lc / 3, k = lc % 3;
+      for (int e2 = 0; e2 < 2; e2++)
+        for (int r = 0; r < 3; r++) {
+          double Dv =
+              (e2 == e && r == k ? 1.0 : 0.0) - 0.5 * (e2 == e ? 1.0 : -1.0) * Dl[3 * r + k];
+          d->dn.A[(size_t)(d->nr + a2) * nc + (size_t)(6 * i + 3 * e2 + r)] -= sg * Dv;
+        }
+    }
   }
 }
 
 /* Fill the paper's A = [M P⊥, −D Pᵀ] (column-major) and φ = M n̈_free. */
-static void build_dense(tsgi_dyn *d, const double *n) {
+static void dense_assemble(tsgi_dyn *d) {
   const tsg_model *m = d->m;
-  const int nc = d->nc, nr = d->nr, np = d->np;
-  memset(d->A, 0, sizeof(double) * (size_t)nc * (size_t)nc);
+  memset(d->dn.A, 0, sizeof(double) * (size_t)d->nc * (size_t)d->nc);
   for (int i = 0; i < d->nb; i++) {
-    double b[3];
-    v3_sub(n + 6 * i + 3, n + 6 * i, b);
-    double inv_l2 = 1.0 / v3_dot(b, b), mb = m->mb[i], mA = m->mA[i];
+    const double *b = d->b + 3 * i, il2 = d->inv_l2[i], mb = m->mb[i], mA = m->mA[i];
     double mi[9], Dl[9];
     for (int r = 0; r < 3; r++)
       for (int c = 0; c < 3; c++) {
-        double bb = b[r] * b[c] * inv_l2;
+        double bb = b[r] * b[c] * il2;
         mi[3 * r + c] = mb * (r == c) + mA * ((r == c) - bb);
         Dl[3 * r + c] = bb; /* Δ */
       }
-    /* φ = M a (M per bar: [m/3 m/6; m/6 m/3], eq. 66) */
     const double *a = d->acc + 6 * i;
     for (int e = 0; e < 2; e++)
       for (int r = 0; r < 3; r++) {
@@ -424,189 +565,149 @@ static void build_dense(tsgi_dyn *d, const double *n) {
         for (int c = 0; c < 3; c++)
           s +=
               mi[3 * r + c] * ((e == 0 ? a[c] : a[3 + c]) / 3.0 + (e == 0 ? a[3 + c] : a[c]) / 6.0);
-        d->phi[6 * i + 3 * e + r] = s;
+        d->dn.phi[6 * i + 3 * e + r] = s;
       }
-    /* columns of M P⊥ for coordinates of this bar */
-    for (int lc = 0; lc < 6; lc++) {
-      int c = 6 * i + lc, q = m->coord_class[c];
-      if (q < 0) continue;
-      double w = m->class_w[q];
-      int e = lc / 3, k = lc % 3;
-      for (int e2 = 0; e2 < 2; e2++)
-        for (int r = 0; r < 3; r++)
-          d->A[(size_t)q * nc + (size_t)(6 * i + 3 * e2 + r)] +=
-              w * (e2 == e ? 1.0 / 3.0 : 1.0 / 6.0) * mi[3 * r + k];
-    }
-    /* columns −D Pᵀ: D = I − ½[Δ −Δ; −Δ Δ] (eq. 68) */
-    for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
-      int a2 = d->bar_rows[p];
-      const tsg_prow *row = &m->prow[a2];
-      for (int side = 0; side < 2; side++) {
-        int c = side == 0 ? row->plus : row->minus;
-        if (c < 0 || c / 6 != i) continue;
-        double sg = side == 0 ? 1.0 : -1.0;
-        int lc = c - 6 * i, e = lc / 3, k = lc % 3;
-        for (int e2 = 0; e2 < 2; e2++)
-          for (int r = 0; r < 3; r++) {
-            double Dv =
-                (e2 == e && r == k ? 1.0 : 0.0) - 0.5 * (e2 == e ? 1.0 : -1.0) * Dl[3 * r + k];
-            d->A[(size_t)(nr + a2) * nc + (size_t)(6 * i + 3 * e2 + r)] -= sg * Dv;
-          }
-      }
-    }
+    dense_mass_columns(d, i, mi);
+    dense_constraint_columns(d, i, Dl);
   }
-  (void)np;
 }
 
-static tsg_status solve_dense(tsgi_dyn *d, const double *n, double *ndd, double *qdd) {
-  const tsg_model *m = d->m;
-  const int nc = d->nc, nr = d->nr;
-  build_dense(d, n);
-  lapack_int info;
-  if (d->solver == TSG_SOLVER_LU) {
-    char equed = 'N';
-    double rcond = 0, ferr = 0, berr = 0, rpiv = 0;
-    info = LAPACKE_dgesvx(LAPACK_COL_MAJOR, 'E', 'N', nc, 1, d->A, nc, d->AF, nc, d->ipiv, &equed,
-                          d->Rs, d->Cs, d->phi, nc, d->x, nc, &rcond, &ferr, &berr, &rpiv);
-    d->rcond = rcond;
-    if (info != 0 && info != nc + 1) return TSG_ERR_SINGULAR;
-    if (!(rcond > 1e-15)) return TSG_ERR_SINGULAR;
-  } else {
-    /* Π = A Aᵀ, then x = Aᵀ Π⁻¹ φ (eq. 62-63) */
-    for (int j = 0; j < nc; j++)
-      for (int i = 0; i <= j; i++) {
-        double s = 0;
-        for (int k = 0; k < nc; k++)
-          s += d->A[(size_t)k * nc + i] * d->A[(size_t)k * nc + j];
-        d->Pi[(size_t)j * nc + i] = d->Pi[(size_t)i * nc + j] = s;
-      }
-    double anorm = LAPACKE_dlansy(LAPACK_COL_MAJOR, '1', 'U', nc, d->Pi, nc);
-    info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', nc, d->Pi, nc);
-    if (info != 0) return TSG_ERR_SINGULAR;
-    double rcond = 0;
-    LAPACKE_dpocon(LAPACK_COL_MAJOR, 'U', nc, d->Pi, nc, anorm, &rcond);
-    d->rcond = rcond;
-    info = LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', nc, 1, d->Pi, nc, d->phi, nc);
-    if (info != 0) return TSG_ERR_SINGULAR;
-    for (int j = 0; j < nc; j++) {
+/* x = A⁻¹ φ by LAPACK's expert driver (equilibration, condition estimate). */
+static tsg_status dense_lu(tsgi_dyn *d) {
+  dense_ws *w = &d->dn;
+  const lapack_int nc = d->nc;
+  char equed = 'N';
+  double rcond = 0, ferr = 0, berr = 0;
+  lapack_int info = LAPACKE_dgesvx_work(LAPACK_COL_MAJOR, 'E', 'N', nc, 1, w->A, nc, w->AF, nc,
+                                        w->ipiv, &equed, w->Rs, w->Cs, w->phi, nc, w->x, nc, &rcond,
+                                        &ferr, &berr, w->work, w->iwork);
+  d->rcond = rcond;
+  if (info != 0 && info != nc + 1) return TSG_ERR_SINGULAR;
+  return rcond > 1e-15 ? TSG_OK : TSG_ERR_SINGULAR;
+}
+
+/* Π = A Aᵀ, then x = Aᵀ Π⁻¹ φ (eq. 62-63), Π by Cholesky. */
+static tsg_status dense_pi(tsgi_dyn *d) {
+  dense_ws *w = &d->dn;
+  const int nc = d->nc;
+  for (int j = 0; j < nc; j++)
+    for (int i = 0; i <= j; i++) {
       double s = 0;
       for (int k = 0; k < nc; k++)
-        s += d->A[(size_t)j * nc + k] * d->phi[k];
-      d->x[j] = s;
+        s += w->A[(size_t)k * nc + i] * w->A[(size_t)k * nc + j];
+      w->Pi[(size_t)j * nc + i] = w->Pi[(size_t)i * nc + j] = s;
     }
+  double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'U', nc, w->Pi, nc, w->work);
+  if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', nc, w->Pi, nc) != 0) return TSG_ERR_SINGULAR;
+  double rcond = 0;
+  LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'U', nc, w->Pi, nc, anorm, &rcond, w->work, w->iwork);
+  d->rcond = rcond;
+  if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', nc, 1, w->Pi, nc, w->phi, nc) != 0)
+    return TSG_ERR_SINGULAR;
+  for (int j = 0; j < nc; j++) {
+    double s = 0;
+    for (int k = 0; k < nc; k++)
+      s += w->A[(size_t)j * nc + k] * w->phi[k];
+    w->x[j] = s;
   }
-  if (qdd) memcpy(qdd, d->x, sizeof(double) * (size_t)nr);
-  memcpy(d->tc, d->x + nr, sizeof(double) * (size_t)d->np);
-  if (ndd) tsgi_expand(m, d->x, ndd, 1);
   return TSG_OK;
 }
 
-static tsg_status solve_sparse(tsgi_dyn *d, const double *n, double *ndd, double *qdd) {
+static tsg_status solve_dense(tsgi_dyn *d, double *ndd, double *qdd) {
+  dense_assemble(d);
+  tsg_status st = d->solver == TSG_SOLVER_LU ? dense_lu(d) : dense_pi(d);
+  if (st) return st;
+  if (qdd) memcpy(qdd, d->dn.x, sizeof(double) * (size_t)d->nr);
+  memcpy(d->tc, d->dn.x + d->nr, sizeof(double) * (size_t)d->np);
+  tsgi_expand(d->m, d->dn.x, d->acc, 1);
+  if (ndd) memcpy(ndd, d->acc, sizeof(double) * (size_t)d->nc);
+  return TSG_OK;
+}
+
+/* ---- sparse solve ------------------------------------------------------------------- */
+
+/* S = P G Pᵀ in place: each bar stores or adds its signed G entries through its terms
+ * (every entry of S's pattern is visited, the first visit stores). */
+static void schur_assemble(tsgi_dyn *d) {
+  const sparse_ws *w = &d->sp;
+  double *Sx = tsgi_ldl_values(w->ldl);
+  for (int i = 0; i < d->nb; i++) {
+    double G[72];
+    bar_G_blocks(d, i, G);
+    int t = w->term_start[i];
+    for (; t < w->term_split[i]; t++)
+      Sx[w->term_slot[t]] = G[w->term_code[t]];
+    for (; t < w->term_start[i + 1]; t++)
+      Sx[w->term_slot[t]] += G[w->term_code[t]];
+  }
+}
+
+static tsg_status solve_sparse(tsgi_dyn *d, double *ndd, double *qdd) {
   const tsg_model *m = d->m;
   const int np = d->np;
-  memset(d->Sx, 0, sizeof(double) * (size_t)d->nnz);
-  for (int i = 0; i < d->nb; i++) {
-    double b[3];
-    v3_sub(n + 6 * i + 3, n + 6 * i, b);
-    double inv_l2 = 1.0 / v3_dot(b, b), Minv[9], H3[9], G[36];
-    bar_blocks(b, inv_l2, m->mb[i], m->mA[i], Minv, H3);
-    for (int e = 0; e < 2; e++)
-      for (int e2 = 0; e2 < 2; e2++)
-        for (int r = 0; r < 3; r++)
-          for (int c = 0; c < 3; c++)
-            G[6 * (3 * e + r) + 3 * e2 + c] =
-                Minv[3 * r + c] + (e == e2 ? 1.0 : -1.0) * H3[3 * r + c];
-    int s0 = d->bar_row_start[i], s1 = d->bar_row_start[i + 1], k = d->slot_start[i];
-    for (int p = s0; p < s1; p++) {
-      const signed char *la = d->row_loc + 2 * p;
-      for (int s = s0; s < s1; s++, k++) {
-        const signed char *lb = d->row_loc + 2 * s;
-        double v = 0;
-        for (int sa = 0; sa < 2; sa++) {
-          if (la[sa] < 0) continue;
-          for (int sb = 0; sb < 2; sb++) {
-            if (lb[sb] < 0) continue;
-            v += (sa ? -1.0 : 1.0) * (sb ? -1.0 : 1.0) * G[6 * la[sa] + lb[sb]];
-          }
-        }
-        d->Sx[d->slots[k]] += v;
-      }
-    }
-  }
-  for (int a = 0; a < np; a++) {
+  schur_assemble(d);
+  for (int a = 0; a < np; a++) { /* tc = S⁻¹ (−P M⁻¹ φ), solved in place */
     const tsg_prow *r = &m->prow[a];
-    d->rhs[a] = -(d->acc[r->plus] - (r->minus >= 0 ? d->acc[r->minus] : 0.0));
+    d->tc[a] = -(d->acc[r->plus] - (r->minus >= 0 ? d->acc[r->minus] : 0.0));
   }
-  if (d->num) {
-    if (!klu_refactor(d->Sp, d->Si, d->Sx, d->sym, d->num, &d->common)) {
-      klu_free_numeric(&d->num, &d->common);
-    }
-  }
-  if (!d->num) d->num = klu_factor(d->Sp, d->Si, d->Sx, d->sym, &d->common);
-  if (!d->num || d->common.status != KLU_OK) return TSG_ERR_SINGULAR;
-  /* a numerically singular S (redundant constraints) has a tiny pivot rather than a zero
-     one: the ratio of the smallest to the largest pivot tells (O(np), no solve) */
-  if (!klu_rcond(d->sym, d->num, &d->common) || !(d->common.rcond > 1e-13)) return TSG_ERR_SINGULAR;
-  if (!klu_solve(d->sym, d->num, np, 1, d->rhs, &d->common)) return TSG_ERR_SINGULAR;
-  memcpy(d->tc, d->rhs, sizeof(double) * (size_t)np);
+  if (tsgi_ldl_factor(d->sp.ldl)) return TSG_ERR_SINGULAR;
+  tsgi_ldl_solve(d->sp.ldl, d->tc);
   memset(d->fc, 0, sizeof(double) * (size_t)d->nc);
   for (int a = 0; a < np; a++) {
     d->fc[m->prow[a].plus] += d->tc[a];
     if (m->prow[a].minus >= 0) d->fc[m->prow[a].minus] -= d->tc[a];
   }
-  for (int i = 0; i < d->nb; i++) {
-    double b[3], add[6];
-    v3_sub(n + 6 * i + 3, n + 6 * i, b);
-    double inv_l2 = 1.0 / v3_dot(b, b);
-    bar_accel_from_forces(b, inv_l2, m->mb[i], m->mA[i], d->fc + 6 * i, add);
-    for (int k = 0; k < 6; k++)
-      d->acc[6 * i + k] += add[k];
-  }
+  for (int i = 0; i < d->nb; i++)
+    bar_accel_add_constraint(d, i, d->fc + 6 * i, d->acc + 6 * i);
   if (ndd) memcpy(ndd, d->acc, sizeof(double) * (size_t)d->nc);
-  if (qdd) tsgi_reduce(m, d->acc, qdd, 1);
+  if (qdd) tsgi_reduce(m, d->acc, qdd);
   return TSG_OK;
 }
 
 /* Power of the added-mass forces, known once the accelerations are. */
-static void added_mass_power(tsgi_dyn *d, const double *n, const double *nd, const double *acc) {
+static void stage_added_mass_power(tsgi_dyn *d, const double *nd) {
   const tsg_model *m = d->m;
+  const double *acc = d->acc;
   double p = 0;
   for (int i = 0; i < d->nb; i++) {
     if (m->mA[i] == 0) continue;
-    double b[3], bd[3], bdd[3], rd[3], rdd[3], hr[3];
-    v3_sub(n + 6 * i + 3, n + 6 * i, b);
-    v3_sub(nd + 6 * i + 3, nd + 6 * i, bd);
+    const double *b = d->b + 3 * i, *bd = d->bd + 3 * i, il2 = d->inv_l2[i];
+    double bdd[3], rd[3], rdd[3], hr[3];
     v3_sub(acc + 6 * i + 3, acc + 6 * i, bdd);
     for (int k = 0; k < 3; k++) {
       rd[k] = 0.5 * (nd[6 * i + k] + nd[6 * i + 3 + k]);
       rdd[k] = 0.5 * (acc[6 * i + k] + acc[6 * i + 3 + k]);
     }
-    double inv_l2 = 1.0 / v3_dot(b, b);
-    v3_perp(b, inv_l2, rdd, hr);
+    v3_perp(b, il2, rdd, hr);
     p -= m->mA[i] * v3_dot(hr, rd); /* −mA an · ṙ */
     /* torque −(mA/12) l² θ̈ with θ̈ = b × b̈/l², power against ω = b × ḃ/l² */
     double t1[3], t2[3];
     v3_cross(b, bdd, t1);
     v3_cross(b, bd, t2);
-    p -= (m->mA[i] / 12.0) * inv_l2 * v3_dot(t1, t2);
+    p -= (m->mA[i] / 12.0) * il2 * v3_dot(t1, t2);
   }
   d->power.fluid += p;
 }
 
-tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *nd, double *ndd,
-                         double *qdd) {
-  bar_stage(d, t, n, nd);
-  tsg_status st = TSG_OK;
+static tsg_status stage_solve(tsgi_dyn *d, double *ndd, double *qdd) {
   if (d->np == 0) {
     if (ndd) memcpy(ndd, d->acc, sizeof(double) * (size_t)d->nc);
-    if (qdd) tsgi_reduce(d->m, d->acc, qdd, 1);
-  } else if (d->solver == TSG_SOLVER_SPARSE) {
-    st = solve_sparse(d, n, ndd, qdd);
-  } else {
-    st = solve_dense(d, n, ndd, qdd);
-    if (!st) tsgi_expand(d->m, d->x, d->acc, 1);
+    if (qdd) tsgi_reduce(d->m, d->acc, qdd);
+    return TSG_OK;
   }
-  if (!st && d->m->fluid.enabled) added_mass_power(d, n, nd, d->acc);
+  return d->solver == TSG_SOLVER_SPARSE ? solve_sparse(d, ndd, qdd) : solve_dense(d, ndd, qdd);
+}
+
+tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *nd, double *ndd,
+                         double *qdd) {
+  const int fluid = d->m->fluid.enabled;
+  stage_geometry(d, n, nd);
+  stage_string_forces(d, n, nd);
+  if (fluid) stage_fluid(d, t, n, nd);
+  stage_external_torques(d);
+  stage_bar_rhs(d);
+  tsg_status st = stage_solve(d, ndd, qdd);
+  if (!st && fluid) stage_added_mass_power(d, nd);
   return st;
 }
 

@@ -10,7 +10,8 @@
 typedef struct tsgi_dyn tsgi_dyn;
 
 /// Workspace for one model; @p solver TSG_SOLVER_AUTO picks the closed form without
-/// constraints and the sparse Schur solve with them. Sized once: no allocation later.
+/// constraints and the sparse Schur solve with them. Sized once: tsgi_dyn_eval()
+/// allocates nothing, on every path (closed form, sparse, LU, Π).
 tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out);
 void tsgi_dyn_destroy(tsgi_dyn **d);
 
@@ -31,6 +32,9 @@ void tsgi_dyn_set_rest_lengths(tsgi_dyn *d, const double *l0);
 const double *tsgi_dyn_tc(const tsgi_dyn *d);
 tsgi_power tsgi_dyn_power(const tsgi_dyn *d);
 
+/// Entries of the sparse path's factor L (strictly lower; 0 on the other paths): its fill.
+long tsgi_dyn_factor_nnz(const tsgi_dyn *d);
+
 /// Reciprocal condition estimate of the last dense solve (LU: of the equilibrated A;
 /// Π: of Π), or 0 if none.
 double tsgi_dyn_rcond(const tsgi_dyn *d);
@@ -38,7 +42,8 @@ double tsgi_dyn_rcond(const tsgi_dyn *d);
 /// Full coordinates from reduced ones: n = P†d + P⊥ q (eq. 59); with @p velocity the
 /// fixed part is zero.
 void tsgi_expand(const tsg_model *m, const double *q, double *n, int velocity);
-/// Reduced coordinates from full ones: q = P⊥ᵀ (n − P†d) (eq. 90).
-void tsgi_reduce(const tsg_model *m, const double *n, double *q, int velocity);
+/// Reduced coordinates from full ones: q = P⊥ᵀ (n − P†d) (eq. 90), for positions and
+/// velocities alike (P⊥ᵀ P†d = 0: the fixed part lives on the fixed coordinates).
+void tsgi_reduce(const tsg_model *m, const double *n, double *q);
 
 #endif

@@ -36,7 +36,7 @@ tsg_status tsgi_modes(const tsg_model *m, const double *n, tsgi_mode *modes, int
   for (int i = 0; i < m->nb; i++)
     scale = fmax(scale, m->L[i]);
   if (!st) {
-    tsgi_reduce(m, n, q, 0);
+    tsgi_reduce(m, n, q);
     memset(q + nr, 0, sizeof(double) * (size_t)nr);
     for (int j = 0; j < N && !st; j++) {
       double h = j < nr ? 1e-6 * scale : 1e-6;

@@ -312,8 +312,8 @@ static void project_state(tsg_sim *s) {
         v2[k] = rd[k] + 0.5 * bd[k];
       }
     }
-    tsgi_reduce(m, s->n, y, 0);
-    tsgi_reduce(m, s->nd, y + m->nr, 1);
+    tsgi_reduce(m, s->n, y);
+    tsgi_reduce(m, s->nd, y + m->nr);
   }
 }
 
@@ -441,8 +441,8 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   }
   if (!st) {
     double *y = N_VGetArrayPointer(s->y);
-    tsgi_reduce(m, m->n0, y, 0); /* eq. 90 */
-    tsgi_reduce(m, m->v0, y + m->nr, 1);
+    tsgi_reduce(m, m->n0, y); /* eq. 90 */
+    tsgi_reduce(m, m->v0, y + m->nr);
     for (int k = 0; k < NAUDIT; k++)
       y[2 * m->nr + k] = 0;
     N_VScale(1.0, s->y, s->yout);
@@ -714,8 +714,8 @@ tsg_status tsg_sim_set_state(tsg_sim *s, const double *xyz, const double *vel) {
     return TSG_ERR_ARG;
   }
   double *y = N_VGetArrayPointer(s->y);
-  tsgi_reduce(m, s->n, y, 0);
-  tsgi_reduce(m, s->nd, y + m->nr, 1);
+  tsgi_reduce(m, s->n, y);
+  tsgi_reduce(m, s->nd, y + m->nr);
   s->tn = s->t;
   N_VScale(1.0, s->y, s->yout);
   if (integrator_reset(s, s->t)) return TSG_ERR_SOLVER;

@@ -103,7 +103,7 @@ static int random_state(const tsg_model *m, double amp, double vamp, double *n, 
   const int nr = m->nr, nb = m->nb;
   double *q = malloc(sizeof(double) * (size_t)nr), *qd = malloc(sizeof(double) * (size_t)nr);
   double *J = malloc(sizeof(double) * (size_t)(nb * nr)), *c = malloc(sizeof(double) * (size_t)nb);
-  tsgi_reduce(m, m->n0, q, 0);
+  tsgi_reduce(m, m->n0, q);
   for (int k = 0; k < nr; k++)
     q[k] += amp * urand();
   int rc = -1;

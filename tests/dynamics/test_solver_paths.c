@@ -42,7 +42,7 @@ static void compare(const char *name, tsg_model *m) {
          *a3 = malloc(sizeof(double) * nc);
   double worst_pi = 0, worst_sp = 0;
   for (int trial = 0; trial < 4 && lu && pi && sp; trial++) {
-    tsgi_reduce(m, m->n0, q, 0);
+    tsgi_reduce(m, m->n0, q);
     for (size_t k = 0; k < nr; k++) {
       q[k] += trial ? 1e-3 * urand() : 0.0; /* small: bar lengths change by ~1e-3 */
       qd[k] = trial ? 0.2 * urand() : 0.0;
