@@ -155,7 +155,10 @@ typedef enum {
   TSG_METHOD_DP45 = 0,       ///< Dormand-Prince 5(4), explicit (ARKODE), the paper's ode45
   TSG_METHOD_VERNER65 = 1,   ///< Verner 6(5), explicit (ARKODE)
   TSG_METHOD_FEHLBERG78 = 2, ///< Fehlberg 7(8), explicit (ARKODE)
-  TSG_METHOD_BDF = 3         ///< variable-order BDF (CVODE), for stiff models
+  TSG_METHOD_BDF = 3,        ///< variable-order BDF (CVODE), for stiff models
+  TSG_METHOD_RK4 = 4,        ///< classical Runge-Kutta 4, fixed step (tsg_sim_step)
+  TSG_METHOD_VERLET = 5      ///< velocity Verlet with bar-length projection, fixed step,
+                             ///< one right-hand side per step (long undamped runs)
 } tsg_method;
 
 /// Linear solvers for the constrained equations of motion (eq. 61).
@@ -180,6 +183,7 @@ typedef struct {
   long max_steps;    ///< per call of tsg_sim_advance (default 10^7)
   double min_step;   ///< s, a step below this fails the run (default 1e-14)
   double max_drift;  ///< m, a bar-length/constraint drift above this fails (default 1e-3)
+  double fixed_step; ///< s, >= 0: largest step of rk4/verlet in tsg_sim_advance (0: 1e-3)
 } tsg_sim_options;
 
 /// Default simulation options.
@@ -382,68 +386,140 @@ typedef struct {
   double last_step;            ///< s, last step size
 } tsg_stats;
 
+/// Thread model. A simulation is used by one thread at a time: separate handles may run
+/// in separate threads at once (also on one shared finalised model, which they only
+/// read); one handle must not be called from two threads at once. Functions taking a
+/// `const tsg_sim *` do not write to the simulation. tsg_sim_interrupt() is the only call
+/// that may come from another thread or a signal handler. A controller (see
+/// ::tsg_controller_fn) must not call its own simulation: every such call is refused
+/// (TSG_ERR_STATE) instead of recursing.
+///
+/// Statuses common to the calls below: TSG_ERR_ARG for a NULL handle or pointer that
+/// must not be NULL, TSG_ERR_STATE for a call from inside the simulation's own
+/// controller (or during tsg_sim_advance()).
+
 /// Create a simulation at t = 0 from the model's initial state. @p options may be NULL
-/// (the model's own options are used). Fails with TSG_ERR_SINGULAR when the constrained
-/// system cannot be solved (redundant constraints with the bar lengths). On failure
-/// @p err (may be NULL) receives a one-line message.
+/// (the model's own options are used). On failure @p err (may be NULL) receives a
+/// one-line message.
+/// @return TSG_OK; TSG_ERR_ARG (NULL model/out, an invalid option: @p err names it);
+/// TSG_ERR_STATE (model not finalised); TSG_ERR_SINGULAR (the constrained system cannot
+/// be solved: constraints redundant with the bar lengths); TSG_ERR_TOO_LARGE (the dense
+/// lu/pi solvers or bdf's dense Jacobian would need more memory than they allow: @p err
+/// gives the estimate); TSG_ERR_SOLVER (integrator set-up); TSG_ERR_NOMEM.
 TSG_API tsg_status tsg_sim_create(const tsg_model *model, const tsg_sim_options *options,
                                   tsg_sim **out, char *err, size_t err_size);
-/// Destroy a simulation and set *sim to NULL.
+/// Destroy a simulation and set *sim to NULL (not from inside its own controller).
 TSG_API void tsg_sim_destroy(tsg_sim **sim);
-/// Advance to time @p t (s, >= current time); the state at @p t is interpolated from
-/// the integrator's steps. On failure the simulation keeps the last good state and
-/// tsg_sim_error() says when and why (TSG_ERR_DIVERGED, TSG_ERR_SOLVER).
+/// Advance to time @p t (s, >= current time). With the adaptive methods the state at
+/// @p t comes from the integrator's dense output (no extra right-hand side, the steps do
+/// not depend on the output times); rk4 and verlet take equal steps of at most
+/// options.fixed_step that end at @p t. On failure the simulation keeps the last good
+/// output state and tsg_sim_error() says when and why.
+/// @return TSG_OK; TSG_ERR_ARG (@p t backwards or not finite); TSG_ERR_DIVERGED
+/// (non-finite state, drift or strain beyond its limit); TSG_ERR_SOLVER (integrator
+/// failure, step floor, max_steps, the controller stopped the run); TSG_ERR_INTERRUPTED
+/// (tsg_sim_interrupt(): the state is consistent and advancing may continue);
+/// TSG_ERR_STATE (re-entry). After DIVERGED or SOLVER every later advance returns the
+/// same status.
 TSG_API tsg_status tsg_sim_advance(tsg_sim *sim, double t);
+/// One fixed step of @p dt seconds (s, > 0), for controllers running at a fixed rate.
+/// With rk4 or verlet exactly one step of that method; with an adaptive method the same
+/// as tsg_sim_advance(sim, tsg_sim_time(sim) + dt).
+/// @return as tsg_sim_advance(); TSG_ERR_ARG for @p dt not a positive number.
+TSG_API tsg_status tsg_sim_step(tsg_sim *sim, double dt);
 /// Current simulated time (s).
+/// @return the time of the output state; NaN for a NULL handle.
 TSG_API double tsg_sim_time(const tsg_sim *sim);
-/// Positions (m) and velocities (m/s) of the model's nodes, 3 × nodes each; either may
-/// be NULL.
+/// Positions (m) and velocities (m/s) of the model's nodes at the current time, 3 ×
+/// nodes each; either may be NULL.
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_STATE.
 TSG_API tsg_status tsg_sim_get_state(const tsg_sim *sim, double *xyz, double *vel);
-/// Accelerations (m/s²) of the model's nodes at the current state, 3 × nodes.
+/// Accelerations (m/s²) of the model's nodes at the current state, 3 × nodes: one
+/// evaluation of the dynamics.
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_STATE; TSG_ERR_SINGULAR.
 TSG_API tsg_status tsg_sim_get_accelerations(tsg_sim *sim, double *acc);
-/// Tension (N, >= 0) of each string at the current state.
-TSG_API tsg_status tsg_sim_get_tensions(tsg_sim *sim, double *tension);
-/// Energies and works at the current state.
-TSG_API tsg_status tsg_sim_get_energy(tsg_sim *sim, tsg_energy *energy);
+/// Tension (N, >= 0) of each string at the current state, with the rest lengths in
+/// force there (the controller's): no right-hand side, no controller call.
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_STATE.
+TSG_API tsg_status tsg_sim_get_tensions(const tsg_sim *sim, double *tension);
+/// Energies and works at the current state: no right-hand side, no controller call.
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_STATE.
+TSG_API tsg_status tsg_sim_get_energy(const tsg_sim *sim, tsg_energy *energy);
 /// Counters and errors so far.
+/// @return TSG_OK; TSG_ERR_ARG.
 TSG_API tsg_status tsg_sim_get_stats(const tsg_sim *sim, tsg_stats *stats);
-/// Last error message of the simulation (never NULL; "" if none).
+/// Last error message of the simulation.
+/// @return a string owned by the simulation (never NULL; "" if none).
 TSG_API const char *tsg_sim_error(const tsg_sim *sim);
 /// Replace the state at the current time with node positions @p xyz (m) and velocities
 /// @p vel (m/s, NULL: zero), 3 × nodes each, e.g. for a controller or a restart. The
 /// positions must keep every bar length and constraint (within 1e-9 of the model's
-/// size); the integrator restarts from the new state.
+/// size); the velocities must not stretch a bar (the ends' velocity components along
+/// the bar must agree within 1e-9 of the largest speed; round-off below that is projected
+/// out) nor move a fixed coordinate or separate pinned ends. The accumulated works are
+/// kept; the integrator restarts from the new state.
+/// @return TSG_OK; TSG_ERR_ARG (non-finite values, a bar length, constraint or bar
+/// stretching rate violated: tsg_sim_error() names the bar or node); TSG_ERR_STATE;
+/// TSG_ERR_SOLVER.
 TSG_API tsg_status tsg_sim_set_state(tsg_sim *sim, const double *xyz, const double *vel);
-/// Save the state at the current (output) time to @p path, atomically (temporary file,
-/// fsync, rename), and restart the integrator from exactly that saved state, so that a
-/// run resumed from the file with tsg_sim_restore() continues bit for bit as this one.
+/// Save the state at the current (output) time to @p path (tsgflow-checkpoint/2: exact
+/// numbers, a fingerprint of the model and the options, a checksum) through a new
+/// temporary file beside it (never an existing file or link), fsync, and rename; an
+/// existing @p path must be a regular file. The integrator then restarts from exactly
+/// the saved state, so that a run resumed from the file with tsg_sim_restore()
+/// continues bit for bit as this one.
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_IO (cannot write, or @p path is a device, a
+/// directory, a link...: tsg_sim_error() says which); TSG_ERR_STATE; TSG_ERR_NOMEM.
 TSG_API tsg_status tsg_sim_save(tsg_sim *sim, const char *path);
 /// Restore a state saved by tsg_sim_save() into a simulation created from the same model
-/// and options. TSG_ERR_INPUT if the file does not belong to this model.
+/// and options. The whole file is validated first (every number finite and in range,
+/// the time within [0, t_end], the fingerprint field by field, the checksum); on any
+/// error the simulation is unchanged.
+/// @return TSG_OK; TSG_ERR_IO (the file cannot be opened); TSG_ERR_INPUT (damaged, or
+/// written for another model or other options: tsg_sim_error() gives
+/// "checkpoint FILE:LINE: ..." naming the first field that differs); TSG_ERR_STATE;
+/// TSG_ERR_NOMEM; TSG_ERR_SOLVER.
 TSG_API tsg_status tsg_sim_restore(tsg_sim *sim, const char *path);
 /// Constraint forces tc (N) of the current state, one per row of P (eq. 42, 61);
-/// @p n receives the number of rows (tc may be NULL to ask for it).
+/// @p n receives the number of rows (tc may be NULL to ask for it). One evaluation of
+/// the dynamics when @p tc is given.
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_STATE; TSG_ERR_SINGULAR.
 TSG_API tsg_status tsg_sim_get_constraint_forces(tsg_sim *sim, double *tc, int *n);
 /// A controller of actuated strings: writes the strings' rest lengths (m, one per
-/// string, prefilled with the current ones) from time @p t (s) and the state of the
-/// model's nodes (@p xyz in m, @p vel in m/s, 3 × nodes each). It is called at every
-/// right-hand-side evaluation (and at the output state by the getters of tensions,
-/// energies and accelerations), so it must be a smooth, stateless function of its
-/// arguments. Work done by actuation is not in the energy audit. Return 0
-/// for ok, > 0 for a recoverable failure (bdf retries with a smaller step; the explicit
-/// methods cannot and stop), < 0 to stop the run (tsg_sim_advance() then returns
-/// TSG_ERR_SOLVER and tsg_sim_error() says so).
+/// string, prefilled with those set by tsg_sim_set_rest_lengths() or the model's) from
+/// time @p t (s) and the state of the model's nodes (@p xyz in m, @p vel in m/s, 3 ×
+/// nodes each); @p user is the pointer given to tsg_sim_set_controller() (the
+/// controller's own state). It is called exactly once per right-hand-side evaluation
+/// and once per output state (by tsg_sim_advance(), so that the getters report the
+/// lengths in force there); the getters never call it. Adaptive methods evaluate it at
+/// trial states, so it should be a smooth function of its arguments. It must not call
+/// its own simulation (such calls return TSG_ERR_STATE). Work done by actuation is not
+/// in the energy audit. Return 0 for ok, > 0 for a recoverable failure (bdf retries with
+/// a smaller step; the other methods cannot and stop), < 0 to stop the run
+/// (tsg_sim_advance() then returns TSG_ERR_SOLVER and tsg_sim_error() says so).
 typedef int (*tsg_controller_fn)(double t, const double *xyz, const double *vel,
                                  double *rest_lengths, void *user);
-/// Install (or, with NULL, remove) a controller; @p user is passed through.
+/// Install (or, with NULL, remove) a controller; @p user is passed through. The
+/// integrator restarts at the current state (the right-hand side changed).
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_STATE; TSG_ERR_SOLVER.
 TSG_API tsg_status tsg_sim_set_controller(tsg_sim *sim, tsg_controller_fn fn, void *user);
 /// Set the strings' rest lengths (m, > 0, one per string) from the current time on: a
-/// step change (the integrator restarts). Not saved in checkpoints.
+/// step change, saved in checkpoints. It allocates nothing (a control loop may call it
+/// every tick). What the integrator keeps: dp45/verner65/fehlberg78 keep their step
+/// size and restart their stages there (the right-hand side jumps, so no stage may
+/// straddle the change); bdf keeps its step size but restarts at order 1 (its history
+/// is of the old right-hand side); rk4 keeps everything; verlet re-evaluates the
+/// acceleration once.
+/// @return TSG_OK; TSG_ERR_ARG (a length not > 0: tsg_sim_error() names the string);
+/// TSG_ERR_STATE; TSG_ERR_SOLVER.
 TSG_API tsg_status tsg_sim_set_rest_lengths(tsg_sim *sim, const double *rest_lengths);
-/// The strings' rest lengths in force (m): those set last, or the model's.
+/// The strings' rest lengths in force at the current state (m): the controller's if one
+/// is installed, else those set last, else the model's.
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_STATE.
 TSG_API tsg_status tsg_sim_get_rest_lengths(const tsg_sim *sim, double *rest_lengths);
-/// Request the simulation to stop at its next step (safe from a signal handler): the
-/// current or next tsg_sim_advance() returns TSG_ERR_INTERRUPTED with a consistent state.
+/// Request the simulation to stop at its next step (safe from a signal handler or
+/// another thread): the current or next tsg_sim_advance() returns TSG_ERR_INTERRUPTED
+/// with a consistent state.
 TSG_API void tsg_sim_interrupt(tsg_sim *sim);
 
 #ifdef __cplusplus

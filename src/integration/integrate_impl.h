@@ -1,4 +1,6 @@
-/* Private layout of a tsg_sim (src/integration/integrate.c). */
+/* Private layout of a tsg_sim (src/integration/): integrate.c (create, advance, getters,
+ * setters), dense.c (dense output from the integrator's stages), fixed.c (fixed-step
+ * methods and tsg_sim_step), checkpoint.c (save, restore, fingerprint). */
 #ifndef TSG_INTEGRATE_IMPL_H
 #define TSG_INTEGRATE_IMPL_H
 
@@ -11,26 +13,51 @@
 #include "dynamics/dynamics.h"
 #include "model/model_impl.h"
 
+#define NAUDIT 4     /* accumulated works at the end of the state */
+#define TSGI_RING 16 /* right-hand sides remembered for the dense output */
+
+/* Dense output of dp45 from its own stages (Dormand-Prince continuous extension). */
+typedef struct {
+  int on;                   /* method dp45 */
+  double *ring;             /* TSGI_RING × ny: derivatives of the last evaluations */
+  double ring_t[TSGI_RING]; /* their times */
+  long calls;               /* evaluations seen */
+  double *k1, k1_t;         /* f at the start of the current step, and its time */
+  int need_k1;              /* after a (re)start: take f(tn, yn) when it is evaluated */
+  double *yold;             /* state at the start of the last step */
+  double *rc;               /* 5 × ny interpolation coefficients of the last step */
+  double t_old, t_new;      /* interval they cover */
+  int valid;                /* rc covers [t_old, t_new] */
+  long fallbacks;           /* outputs interpolated by the integrator's own GetDky */
+} tsgi_dense;
+
 struct tsg_sim {
   const tsg_model *m;
   tsg_sim_options o;
   tsgi_dyn *dyn;
   SUNContext ctx;
+  int ny;        /* 2 nr + NAUDIT */
   N_Vector y;    /* integrator state at tn */
-  N_Vector yout; /* interpolated state at t */
-  void *mem;     /* ARKODE ERKStep or CVODE memory */
+  N_Vector yout; /* state at the output time t */
+  void *mem;     /* ARKODE ERKStep or CVODE memory (NULL for the fixed-step methods) */
   SUNMatrix J;
   SUNLinearSolver LS;
-  double t;             /* time of the output state */
-  double tn;            /* time the integrator has reached */
-  double *n, *nd, *ndd; /* full-coordinate scratch */
-  double *l0;           /* rest lengths in force (ns) */
-  double *l0_ctrl;      /* rest lengths from the controller at the last evaluation */
-  double *fxyz, *fvel;  /* file-node scratch for the controller */
+  N_Vector fk[5];         /* fixed-step stages and scratch */
+  int fixed_fsal;         /* verlet: fk[0] = f(tn, y) */
+  double t;               /* time of the output state */
+  double tn;              /* time the integrator has reached */
+  double *n, *nd, *ndd;   /* full-coordinate scratch of the right-hand side */
+  double *n_out, *nd_out; /* full coordinates of the output state (read by const getters) */
+  double *l0;             /* rest lengths set (ns) */
+  double *l0_ctrl;        /* rest lengths from the controller at the last evaluation */
+  double *l0_out;         /* rest lengths in force at the output state */
+  double *fxyz, *fvel;    /* file-node scratch for the controller */
   tsg_controller_fn ctrl;
   void *ctrl_user;
   int ctrl_status; /* last non-zero return of the controller */
-  long rhs_evals, steps, failed, steps_base, failed_base;
+  int busy;        /* inside advance/step or the controller: re-entry is refused */
+  long ctrl_calls;
+  long rhs_evals, steps, failed, steps_base, failed_base, fixed_steps;
   double last_h;
   double max_bar_err, max_con_err, first_contact;
   int root_active;
@@ -39,9 +66,41 @@ struct tsg_sim {
   int bad_node;    /* node whose acceleration became non-finite */
   double bad_time; /* when */
   tsg_status failed_status;
+  tsgi_dense dense;
   volatile sig_atomic_t interrupt;
   char err[512];
   char solver_msg[384];
 };
+
+/* integrate.c */
+void tsgi_sim_fail(tsg_sim *s, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+int tsgi_sim_rhs(double t, N_Vector yv, N_Vector ydv, void *data);
+tsg_status tsgi_sim_check_step(tsg_sim *s, double t);
+void tsgi_sim_project(tsg_sim *s);
+void tsgi_sim_set_output(tsg_sim *s, double t);
+tsg_status tsgi_sim_restart(tsg_sim *s, double t);
+double tsgi_bar_drift(const tsg_model *m, const double *n, int *worst);
+double tsgi_constraint_drift(const tsg_model *m, const double *n);
+int tsgi_method_is_fixed(tsg_method m);
+
+/* dense.c */
+tsg_status tsgi_dense_alloc(tsg_sim *s);
+void tsgi_dense_free(tsg_sim *s);
+void tsgi_dense_restart(tsg_sim *s);
+void tsgi_dense_capture(tsg_sim *s, double t, const double *y, const double *yd);
+void tsgi_dense_before_step(tsg_sim *s);
+void tsgi_dense_after_step(tsg_sim *s, double t_new);
+int tsgi_dense_eval(const tsg_sim *s, double t, double *out);
+/// Outputs that needed the integrator's own interpolation (tests).
+long tsgi_sim_dense_fallbacks(const tsg_sim *s);
+
+/* fixed.c */
+tsg_status tsgi_fixed_alloc(tsg_sim *s);
+void tsgi_fixed_free(tsg_sim *s);
+tsg_status tsgi_fixed_advance(tsg_sim *s, double t);
 
 #endif
