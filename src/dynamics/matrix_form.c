@@ -158,13 +158,27 @@ static void accel(const mf_ctx *w, const double *F, const double *FR, const doub
     Ndd[p] = 0.5 * Ndd[p] + 2.0 * w->tmp[p];
 }
 
-tsg_status tsgi_matrix_form_accel(const tsg_model *m, double t, const double *n, const double *nd,
-                                  double *ndd) {
-  if (!m || !n || !nd || !ndd) return TSG_ERR_ARG;
-  if (!m->finalized) return TSG_ERR_STATE;
-  const int nb = m->nb, nn = 2 * nb, ns = m->ns, nf = m->nfric;
-  if (nb <= 0) return TSG_ERR_ARG;
-  /* whole-node constraints: implicit pins of shared file nodes, user pins and fixes */
+/* Every matrix of one evaluation (one allocation, freed by mf_free). */
+typedef struct {
+  const tsg_model *m;
+  int nb, nn, ns, nf, nc; /* bars, bar-end nodes, strings, friction pairs, constraints */
+  double *mem;
+  lapack_int *ipiv;
+  double *Cb, *Cr, *Cs, *P, *Q; /* connectivity */
+  double *N, *Nd, *F0, *F, *Ndd0, *Ndd, *G, *LG, *big;
+  double *B, *Bd, *R, *Rd, *Th, *FR, *TauR, *Tq, *T;
+  double *l2, *mbv, *Minv;
+  double *S, *Sd, *gz, *Rel, *eta, *CsG, *GCs; /* strings and friction */
+  double *Sys, *rhs, *NP, *Om;                 /* Lagrange multipliers */
+  mf_ctx w;
+} mf_work;
+
+/* node column of bar-end node e (bar e/2, end e%2) in the paper's order */
+#define COL(e) (((e) % 2) * nb + (e) / 2)
+
+/* Whole-node constraints: implicit pins of shared file nodes, user pins and fixes; −1 if
+ * a fix holds only some axes (not of the form N P = D). */
+static int mf_count_constraints(const tsg_model *m) {
   int nc = 0;
   for (int f = 0; f < m->n_nodes; f++) {
     int k = m->fnode_start[f + 1] - m->fnode_start[f];
@@ -173,239 +187,284 @@ tsg_status tsgi_matrix_form_accel(const tsg_model *m, double t, const double *n,
   for (int i = 0; i < m->n_cons; i++) {
     const tsg_constraint_def *c = &m->cons[i];
     unsigned ax = c->axes ? c->axes : TSG_AXES_ALL;
-    if (c->kind == TSG_FIX && (ax & TSG_AXES_ALL) != TSG_AXES_ALL) return TSG_ERR_ARG;
+    if (c->kind == TSG_FIX && (ax & TSG_AXES_ALL) != TSG_AXES_ALL) return -1;
     nc++;
   }
-  const size_t s3b = 3 * (size_t)nb, s3n = 3 * (size_t)nn, snc = (size_t)nc;
+  return nc;
+}
+
+static void mf_free(mf_work *k) {
+  free(k->mem);
+  free(k->ipiv);
+}
+
+/* Carve every matrix out of one zeroed block. */
+static tsg_status mf_alloc(mf_work *k) {
+  const int nb = k->nb, nn = k->nn, ns = k->ns, nf = k->nf;
+  const size_t s3b = 3 * (size_t)nb, s3n = 3 * (size_t)nn, snc = (size_t)k->nc;
   const size_t dim = 3 * snc;
   size_t total = 2 * (size_t)nb * nn + (size_t)ns * nn + (size_t)nn * snc + (size_t)nb * nf +
                  11 * s3n + 18 * s3b + 3 * (size_t)nb + 9 * (size_t)nb + 3 * (size_t)ns +
                  3 * (size_t)ns + (size_t)ns + 3 * (size_t)nf + (size_t)nf + (size_t)nn * nn +
                  (size_t)ns * nn + dim * dim + dim + 3 * snc + 3 * snc + 16;
-  double *mem = calloc(total, sizeof(double));
-  lapack_int *ipiv = malloc(sizeof(lapack_int) * (dim + 1));
-  if (!mem || !ipiv) {
-    free(mem);
-    free(ipiv);
-    return TSG_ERR_NOMEM;
-  }
-  double *cur = mem;
+  k->mem = calloc(total, sizeof(double));
+  k->ipiv = malloc(sizeof(lapack_int) * (dim + 1));
+  if (!k->mem || !k->ipiv) return TSG_ERR_NOMEM;
+  double *cur = k->mem;
 #define TAKE(len) (cur += (len), cur - (len))
-  double *Cb = TAKE((size_t)nb * nn), *Cr = TAKE((size_t)nb * nn), *Cs = TAKE((size_t)ns * nn);
-  double *P = TAKE((size_t)nn * snc), *Q = TAKE((size_t)nb * nf);
-  double *N = TAKE(s3n), *Nd = TAKE(s3n), *F0 = TAKE(s3n), *F = TAKE(s3n), *Ndd0 = TAKE(s3n);
-  double *Ndd = TAKE(s3n), *G = TAKE(s3n), *LG = TAKE(s3n), *big = TAKE(s3n);
-  double *B = TAKE(s3b), *Bd = TAKE(s3b), *R = TAKE(s3b), *Rd = TAKE(s3b), *Th = TAKE(s3b);
-  double *FR = TAKE(s3b), *TauR = TAKE(s3b), *Tq = TAKE(s3b), *T = TAKE(s3b);
-  double *l2 = TAKE((size_t)nb), *mbv = TAKE((size_t)nb), *Minv = TAKE(9 * (size_t)nb);
-  double *S = TAKE(3 * (size_t)ns), *Sd = TAKE(3 * (size_t)ns), *gz = TAKE((size_t)ns);
-  double *Rel = TAKE(3 * (size_t)nf), *eta = TAKE((size_t)nf);
-  double *CsG = TAKE((size_t)nn * nn), *GCs = TAKE((size_t)ns * nn);
-  double *Sys = TAKE(dim * dim), *rhs = TAKE(dim), *NP = TAKE(3 * snc), *Om = TAKE(3 * snc);
-  mf_ctx w = {nb,   nn,   Cb,   Cr,   B,    Bd,   l2,   mbv,  Minv,
-              NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
-  w.FCb = TAKE(s3b);
-  w.X = TAKE(s3b);
-  w.PhiCb = TAKE(s3b);
-  w.PhiCr = TAKE(s3b);
-  w.Bdd = TAKE(s3b);
-  w.Rdd = TAKE(s3b);
-  w.lam = TAKE((size_t)nb);
-  w.Phi = TAKE(s3n);
-  w.tmp = TAKE(s3n);
+  k->Cb = TAKE((size_t)nb * nn), k->Cr = TAKE((size_t)nb * nn), k->Cs = TAKE((size_t)ns * nn);
+  k->P = TAKE((size_t)nn * snc), k->Q = TAKE((size_t)nb * nf);
+  k->N = TAKE(s3n), k->Nd = TAKE(s3n), k->F0 = TAKE(s3n), k->F = TAKE(s3n);
+  k->Ndd0 = TAKE(s3n), k->Ndd = TAKE(s3n), k->G = TAKE(s3n), k->LG = TAKE(s3n);
+  k->big = TAKE(s3n);
+  k->B = TAKE(s3b), k->Bd = TAKE(s3b), k->R = TAKE(s3b), k->Rd = TAKE(s3b), k->Th = TAKE(s3b);
+  k->FR = TAKE(s3b), k->TauR = TAKE(s3b), k->Tq = TAKE(s3b), k->T = TAKE(s3b);
+  k->l2 = TAKE((size_t)nb), k->mbv = TAKE((size_t)nb), k->Minv = TAKE(9 * (size_t)nb);
+  k->S = TAKE(3 * (size_t)ns), k->Sd = TAKE(3 * (size_t)ns), k->gz = TAKE((size_t)ns);
+  k->Rel = TAKE(3 * (size_t)nf), k->eta = TAKE((size_t)nf);
+  k->CsG = TAKE((size_t)nn * nn), k->GCs = TAKE((size_t)ns * nn);
+  k->Sys = TAKE(dim * dim), k->rhs = TAKE(dim), k->NP = TAKE(3 * snc), k->Om = TAKE(3 * snc);
+  mf_ctx w = {nb,   nn,   k->Cb, k->Cr, k->B, k->Bd, k->l2, k->mbv, k->Minv,
+              NULL, NULL, NULL,  NULL,  NULL, NULL,  NULL,  NULL,   NULL};
+  w.FCb = TAKE(s3b), w.X = TAKE(s3b), w.PhiCb = TAKE(s3b), w.PhiCr = TAKE(s3b);
+  w.Bdd = TAKE(s3b), w.Rdd = TAKE(s3b), w.lam = TAKE((size_t)nb);
+  w.Phi = TAKE(s3n), w.tmp = TAKE(s3n);
 #undef TAKE
-  tsg_status st = TSG_OK;
-  /* node column of bar-end node e (bar e/2, end e%2) in the paper's order */
-#define COL(e) (((e) % 2) * nb + (e) / 2)
+  k->w = w;
+  return TSG_OK;
+}
 
-  /* connectivity: Cb = [−I I], Cr = ½[I I], Cs, P, Q */
+/* Connectivity: Cb = [−I I], Cr = ½[I I], Cs, P (eq. 98) and Q (friction pairs). */
+static void mf_connectivity(mf_work *k) {
+  const tsg_model *m = k->m;
+  const int nb = k->nb, nn = k->nn, nc = k->nc;
   for (int i = 0; i < nb; i++) {
-    Cb[i * nn + i] = -1.0;
-    Cb[i * nn + nb + i] = 1.0;
-    Cr[i * nn + i] = Cr[i * nn + nb + i] = 0.5;
+    k->Cb[i * nn + i] = -1.0;
+    k->Cb[i * nn + nb + i] = 1.0;
+    k->Cr[i * nn + i] = k->Cr[i * nn + nb + i] = 0.5;
   }
-  for (int s = 0; s < ns; s++) {
-    Cs[s * nn + COL(m->s_node[2 * s])] -= 1.0;
-    Cs[s * nn + COL(m->s_node[2 * s + 1])] += 1.0;
+  for (int s = 0; s < k->ns; s++) {
+    k->Cs[s * nn + COL(m->s_node[2 * s])] -= 1.0;
+    k->Cs[s * nn + COL(m->s_node[2 * s + 1])] += 1.0;
   }
-  {
-    int j = 0;
-    for (int f = 0; f < m->n_nodes; f++) {
-      int s0 = m->fnode_start[f], s1 = m->fnode_start[f + 1];
-      for (int p = s0 + 1; p < s1; p++, j++) {
-        P[COL(m->fnode_ends[p]) * nc + j] = 1.0;
-        P[COL(m->fnode_ends[s0]) * nc + j] = -1.0;
-      }
-    }
-    for (int i = 0; i < m->n_cons; i++, j++) {
-      const tsg_constraint_def *c = &m->cons[i];
-      int a = m->fnode_ends[m->fnode_start[c->nodes[0] - 1]];
-      P[COL(a) * nc + j] = 1.0;
-      if (c->kind == TSG_PIN)
-        P[COL(m->fnode_ends[m->fnode_start[c->nodes[1] - 1]]) * nc + j] -= 1.0;
+  int j = 0;
+  for (int f = 0; f < m->n_nodes; f++) {
+    int s0 = m->fnode_start[f], s1 = m->fnode_start[f + 1];
+    for (int p = s0 + 1; p < s1; p++, j++) {
+      k->P[COL(m->fnode_ends[p]) * nc + j] = 1.0;
+      k->P[COL(m->fnode_ends[s0]) * nc + j] = -1.0;
     }
   }
-  for (int k = 0; k < nf; k++) {
-    Q[m->fric[k].bar_a * nf + k] += 1.0;
-    if (m->fric[k].bar_b >= 0) Q[m->fric[k].bar_b * nf + k] -= 1.0;
+  for (int i = 0; i < m->n_cons; i++, j++) {
+    const tsg_constraint_def *c = &m->cons[i];
+    int a = m->fnode_ends[m->fnode_start[c->nodes[0] - 1]];
+    k->P[COL(a) * nc + j] = 1.0;
+    if (c->kind == TSG_PIN)
+      k->P[COL(m->fnode_ends[m->fnode_start[c->nodes[1] - 1]]) * nc + j] -= 1.0;
   }
+  for (int q = 0; q < k->nf; q++) {
+    k->Q[m->fric[q].bar_a * k->nf + q] += 1.0;
+    if (m->fric[q].bar_b >= 0) k->Q[m->fric[q].bar_b * k->nf + q] -= 1.0;
+  }
+}
 
-  /* node matrices and bar quantities: B = N Cbᵀ, R = N Crᵀ */
+/* N, Ṅ, W; B = N Cbᵀ, R = N Crᵀ and their rates; l², the inverse bar masses and Θ̇. */
+static tsg_status mf_bar_quantities(mf_work *k, const double *n, const double *nd) {
+  const tsg_model *m = k->m;
+  const int nb = k->nb, nn = k->nn;
   for (int e = 0; e < nn; e++)
-    for (int k = 0; k < 3; k++) {
-      N[k * nn + COL(e)] = n[3 * e + k];
-      Nd[k * nn + COL(e)] = nd[3 * e + k];
-      F0[k * nn + COL(e)] = m->w[3 * e + k]; /* W: gravity and loads */
+    for (int c = 0; c < 3; c++) {
+      k->N[c * nn + COL(e)] = n[3 * e + c];
+      k->Nd[c * nn + COL(e)] = nd[3 * e + c];
+      k->F0[c * nn + COL(e)] = m->w[3 * e + c]; /* W: gravity and loads */
     }
-  mm(N, 3, nn, 0, Cb, nb, nn, 1, B);
-  mm(Nd, 3, nn, 0, Cb, nb, nn, 1, Bd);
-  mm(N, 3, nn, 0, Cr, nb, nn, 1, R);
-  mm(Nd, 3, nn, 0, Cr, nb, nn, 1, Rd);
+  mm(k->N, 3, nn, 0, k->Cb, nb, nn, 1, k->B);
+  mm(k->Nd, 3, nn, 0, k->Cb, nb, nn, 1, k->Bd);
+  mm(k->N, 3, nn, 0, k->Cr, nb, nn, 1, k->R);
+  mm(k->Nd, 3, nn, 0, k->Cr, nb, nn, 1, k->Rd);
+  tsg_status st = TSG_OK;
   for (int i = 0; i < nb; i++) {
-    double b[3], bd[3];
-    get_col(B, nb, i, b);
-    get_col(Bd, nb, i, bd);
-    l2[i] = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
-    mbv[i] = m->mb[i];
-    double mi[9];
+    double b[3], bd[3], mi[9];
+    get_col(k->B, nb, i, b);
+    get_col(k->Bd, nb, i, bd);
+    const double l2 = k->l2[i] = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+    k->mbv[i] = m->mb[i];
     for (int r = 0; r < 3; r++)
       for (int c = 0; c < 3; c++)
-        mi[3 * r + c] = m->mb[i] * (r == c) + m->mA[i] * ((r == c) - b[r] * b[c] / l2[i]);
-    if (!(fabs(inv3(mi, Minv + 9 * i)) > 0)) st = TSG_ERR_SINGULAR;
+        mi[3 * r + c] = m->mb[i] * (r == c) + m->mA[i] * ((r == c) - b[r] * b[c] / l2);
+    if (!(fabs(inv3(mi, k->Minv + 9 * i)) > 0)) st = TSG_ERR_SINGULAR;
     /* Θ̇ column i: ω = b̂ ḃ / l² (eq. 30) */
-    Th[0 * nb + i] = (b[1] * bd[2] - b[2] * bd[1]) / l2[i];
-    Th[1 * nb + i] = (b[2] * bd[0] - b[0] * bd[2]) / l2[i];
-    Th[2 * nb + i] = (b[0] * bd[1] - b[1] * bd[0]) / l2[i];
+    k->Th[0 * nb + i] = (b[1] * bd[2] - b[2] * bd[1]) / l2;
+    k->Th[1 * nb + i] = (b[2] * bd[0] - b[0] * bd[2]) / l2;
+    k->Th[2 * nb + i] = (b[0] * bd[1] - b[1] * bd[0]) / l2;
   }
-
-  /* strings: F0 −= N Csᵀ ⌊γ + ζ⌋ Cs (eq. 44-48), one-sided */
-  if (ns > 0) {
-    mm(N, 3, nn, 0, Cs, ns, nn, 1, S);
-    mm(Nd, 3, nn, 0, Cs, ns, nn, 1, Sd);
-    for (int s = 0; s < ns; s++) {
-      double ls2 = 0, sds = 0;
-      for (int k = 0; k < 3; k++) {
-        ls2 += S[k * ns + s] * S[k * ns + s];
-        sds += S[k * ns + s] * Sd[k * ns + s];
-      }
-      double ls = sqrt(ls2);
-      gz[s] = ls > m->s_l0[s] ? m->s_k[s] * (1.0 - m->s_l0[s] / ls) + m->s_mu[s] * sds / ls2 : 0.0;
-    }
-    memcpy(GCs, Cs, sizeof(double) * (size_t)ns * nn); /* ⌊γ + ζ⌋ Cs */
-    for (int s = 0; s < ns; s++)
-      for (int c = 0; c < nn; c++)
-        GCs[s * nn + c] *= gz[s];
-    mm(Cs, ns, nn, 1, GCs, ns, nn, 0, CsG); /* Csᵀ ⌊γ + ζ⌋ Cs */
-    mm(N, 3, nn, 0, CsG, nn, nn, 0, big);
-    for (int p = 0; p < 3 * nn; p++)
-      F0[p] -= big[p];
-  }
-
-  /* ground (paper §6.3): per file node, from its first bar end, shared by its ends */
-  if (m->ground.enabled) {
-    const tsg_ground_def *gr = &m->ground;
-    for (int f = 0; f < m->n_nodes; f++) {
-      int s0 = m->fnode_start[f], s1 = m->fnode_start[f + 1];
-      if (s1 <= s0) continue;
-      int c0 = COL(m->fnode_ends[s0]);
-      double depth = N[2 * nn + c0] - gr->height;
-      if (!(depth < 0)) continue;
-      double fz = -gr->stiffness * depth - gr->damping * Nd[2 * nn + c0];
-      if (gr->clamp && fz < 0) fz = 0;
-      for (int p = s0; p < s1; p++)
-        F0[2 * nn + COL(m->fnode_ends[p])] += fz / (double)(s1 - s0);
-    }
-  }
-
-  /* fluid F_R, τR per bar (shared fluid model) */
-  if (m->fluid.enabled)
-    for (int i = 0; i < nb; i++) {
-      double b[3], bd[3], r[3], rd[3], om[3], fr[3], tr[3];
-      get_col(B, nb, i, b);
-      get_col(Bd, nb, i, bd);
-      get_col(R, nb, i, r);
-      get_col(Rd, nb, i, rd);
-      get_col(Th, nb, i, om);
-      tsgi_fluid_bar_in in = {b, bd, r, rd, om, 1.0 / l2[i], m->L[i], m->dia[i], m->mA[i]};
-      tsgi_fluid_bar(&m->fluid, m->gravity, t, &in, fr, tr);
-      for (int k = 0; k < 3; k++) {
-        FR[k * nb + i] = fr[k];
-        TauR[k * nb + i] = tr[k];
-      }
-    }
-
-  /* joint friction τd = −Θ̇ Q ⌊η⌋ Qᵀ (eq. 49-50), τ = τR + τd */
-  memcpy(Tq, TauR, sizeof(double) * s3b);
-  if (nf > 0) {
-    for (int k = 0; k < nf; k++)
-      eta[k] = m->fric[k].eta;
-    mm(Th, 3, nb, 0, Q, nb, nf, 0, Rel); /* relative angular velocities */
-    scale_cols(Rel, 3, nf, eta);
-    mm(Rel, 3, nf, 0, Q, nb, nf, 1, T); /* T as scratch: Θ̇ Q ⌊η⌋ Qᵀ */
-    for (size_t p = 0; p < s3b; p++)
-      Tq[p] -= T[p];
-  }
-  /* T: columns −b̂_i τ_i / l_i² */
-  for (int i = 0; i < nb; i++) {
-    double b[3], tq[3];
-    get_col(B, nb, i, b);
-    get_col(Tq, nb, i, tq);
-    T[0 * nb + i] = -(b[1] * tq[2] - b[2] * tq[1]) / l2[i];
-    T[1 * nb + i] = -(b[2] * tq[0] - b[0] * tq[2]) / l2[i];
-    T[2 * nb + i] = -(b[0] * tq[1] - b[1] * tq[0]) / l2[i];
-  }
-
-  if (!st) {
-    const double *FRp = m->fluid.enabled ? FR : NULL;
-    accel(&w, F0, FRp, T, 1, Ndd0);
-    memcpy(F, F0, sizeof(double) * s3n);
-    if (nc > 0) {
-      /* Lagrange multipliers: 𝓛(Ω Pᵀ) P = −N̈₀ P */
-      for (int k = 0; k < nc; k++)
-        for (int a = 0; a < 3; a++) {
-          memset(G, 0, sizeof(double) * s3n);
-          for (int c = 0; c < nn; c++)
-            G[a * nn + c] = P[c * nc + k]; /* e_a p_kᵀ */
-          accel(&w, G, NULL, NULL, 0, LG);
-          mm(LG, 3, nn, 0, P, nn, nc, 0, NP);
-          size_t col = (size_t)a + 3 * (size_t)k;
-          for (int a2 = 0; a2 < 3; a2++)
-            for (int k2 = 0; k2 < nc; k2++)
-              Sys[col * dim + (size_t)a2 + 3 * (size_t)k2] = NP[a2 * nc + k2];
-        }
-      mm(Ndd0, 3, nn, 0, P, nn, nc, 0, NP);
-      for (int a = 0; a < 3; a++)
-        for (int k = 0; k < nc; k++)
-          rhs[a + 3 * k] = -NP[a * nc + k];
-      double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', (lapack_int)dim, (lapack_int)dim, Sys,
-                                    (lapack_int)dim);
-      lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, (lapack_int)dim, (lapack_int)dim, Sys,
-                                       (lapack_int)dim, ipiv);
-      double rcond = 0;
-      if (info == 0)
-        LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', (lapack_int)dim, Sys, (lapack_int)dim, anorm, &rcond);
-      if (info != 0 || !(rcond > DBL_EPSILON))
-        st = TSG_ERR_SINGULAR;
-      else if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)dim, 1, Sys, (lapack_int)dim, ipiv,
-                              rhs, (lapack_int)dim) != 0)
-        st = TSG_ERR_SINGULAR;
-      if (!st) {
-        for (int a = 0; a < 3; a++)
-          for (int k = 0; k < nc; k++)
-            Om[a * nc + k] = rhs[a + 3 * k];
-        mm(Om, 3, nc, 0, P, nn, nc, 1, big); /* constraint force Ω Pᵀ (eq. 99) */
-        add_to(F, big, 3 * nn);
-      }
-    }
-    if (!st) {
-      accel(&w, F, FRp, T, 1, Ndd);
-      for (int e = 0; e < nn; e++)
-        for (int k = 0; k < 3; k++)
-          ndd[3 * e + k] = Ndd[k * nn + COL(e)];
-    }
-  }
-#undef COL
-  free(mem);
-  free(ipiv);
   return st;
 }
+
+/* Strings: F0 −= N Csᵀ ⌊γ + ζ⌋ Cs (eq. 44-48), one-sided. */
+static void mf_strings(mf_work *k) {
+  const tsg_model *m = k->m;
+  const int nn = k->nn, ns = k->ns;
+  if (ns == 0) return;
+  mm(k->N, 3, nn, 0, k->Cs, ns, nn, 1, k->S);
+  mm(k->Nd, 3, nn, 0, k->Cs, ns, nn, 1, k->Sd);
+  for (int s = 0; s < ns; s++) {
+    double ls2 = 0, sds = 0;
+    for (int c = 0; c < 3; c++) {
+      ls2 += k->S[c * ns + s] * k->S[c * ns + s];
+      sds += k->S[c * ns + s] * k->Sd[c * ns + s];
+    }
+    double ls = sqrt(ls2);
+    k->gz[s] = ls > m->s_l0[s] ? m->s_k[s] * (1.0 - m->s_l0[s] / ls) + m->s_mu[s] * sds / ls2 : 0.0;
+  }
+  memcpy(k->GCs, k->Cs, sizeof(double) * (size_t)ns * nn); /* ⌊γ + ζ⌋ Cs */
+  for (int s = 0; s < ns; s++)
+    for (int c = 0; c < nn; c++)
+      k->GCs[s * nn + c] *= k->gz[s];
+  mm(k->Cs, ns, nn, 1, k->GCs, ns, nn, 0, k->CsG); /* Csᵀ ⌊γ + ζ⌋ Cs */
+  mm(k->N, 3, nn, 0, k->CsG, nn, nn, 0, k->big);
+  for (int p = 0; p < 3 * nn; p++)
+    k->F0[p] -= k->big[p];
+}
+
+/* Ground (paper §6.3): per file node, from its first bar end, shared by its ends. */
+static void mf_ground(mf_work *k) {
+  const tsg_model *m = k->m;
+  const int nb = k->nb, nn = k->nn;
+  if (!m->ground.enabled) return;
+  const tsg_ground_def *gr = &m->ground;
+  for (int f = 0; f < m->n_nodes; f++) {
+    int s0 = m->fnode_start[f], s1 = m->fnode_start[f + 1];
+    if (s1 <= s0) continue;
+    int c0 = COL(m->fnode_ends[s0]);
+    double depth = k->N[2 * nn + c0] - gr->height;
+    if (!(depth < 0)) continue;
+    double fz = -gr->stiffness * depth - gr->damping * k->Nd[2 * nn + c0];
+    if (gr->clamp && fz < 0) fz = 0;
+    for (int p = s0; p < s1; p++)
+      k->F0[2 * nn + COL(m->fnode_ends[p])] += fz / (double)(s1 - s0);
+  }
+}
+
+/* Fluid F_R, τR per bar (the shared fluid model). */
+static void mf_fluid(mf_work *k, double t) {
+  const tsg_model *m = k->m;
+  const int nb = k->nb;
+  if (!m->fluid.enabled) return;
+  for (int i = 0; i < nb; i++) {
+    double b[3], bd[3], r[3], rd[3], om[3], fr[3], tr[3];
+    get_col(k->B, nb, i, b);
+    get_col(k->Bd, nb, i, bd);
+    get_col(k->R, nb, i, r);
+    get_col(k->Rd, nb, i, rd);
+    get_col(k->Th, nb, i, om);
+    tsgi_fluid_bar_in in = {b, bd, r, rd, om, 1.0 / k->l2[i], m->L[i], m->dia[i], m->mA[i]};
+    tsgi_fluid_bar(&m->fluid, m->gravity, t, &in, fr, tr);
+    for (int c = 0; c < 3; c++) {
+      k->FR[c * nb + i] = fr[c];
+      k->TauR[c * nb + i] = tr[c];
+    }
+  }
+}
+
+/* Joint friction τd = −Θ̇ Q ⌊η⌋ Qᵀ (eq. 49-50), τ = τR + τd, and T with the columns
+ * −b̂_i τ_i / l_i². */
+static void mf_torques(mf_work *k) {
+  const tsg_model *m = k->m;
+  const int nb = k->nb, nf = k->nf;
+  const size_t s3b = 3 * (size_t)nb;
+  memcpy(k->Tq, k->TauR, sizeof(double) * s3b);
+  if (nf > 0) {
+    for (int q = 0; q < nf; q++)
+      k->eta[q] = m->fric[q].eta;
+    mm(k->Th, 3, nb, 0, k->Q, nb, nf, 0, k->Rel); /* relative angular velocities */
+    scale_cols(k->Rel, 3, nf, k->eta);
+    mm(k->Rel, 3, nf, 0, k->Q, nb, nf, 1, k->T); /* T as scratch: Θ̇ Q ⌊η⌋ Qᵀ */
+    for (size_t p = 0; p < s3b; p++)
+      k->Tq[p] -= k->T[p];
+  }
+  for (int i = 0; i < nb; i++) {
+    double b[3], tq[3];
+    get_col(k->B, nb, i, b);
+    get_col(k->Tq, nb, i, tq);
+    k->T[0 * nb + i] = -(b[1] * tq[2] - b[2] * tq[1]) / k->l2[i];
+    k->T[1 * nb + i] = -(b[2] * tq[0] - b[0] * tq[2]) / k->l2[i];
+    k->T[2 * nb + i] = -(b[0] * tq[1] - b[1] * tq[0]) / k->l2[i];
+  }
+}
+
+/* The 3c × 3c system 𝓛(Ω Pᵀ) P = −N̈₀ P, column (a, k) from the unit load e_a p_kᵀ. */
+static void mf_multiplier_system(mf_work *k) {
+  const int nn = k->nn, nc = k->nc;
+  const size_t s3n = 3 * (size_t)nn, dim = 3 * (size_t)nc;
+  for (int q = 0; q < nc; q++)
+    for (int a = 0; a < 3; a++) {
+      memset(k->G, 0, sizeof(double) * s3n);
+      for (int c = 0; c < nn; c++)
+        k->G[a * nn + c] = k->P[c * nc + q]; /* e_a p_qᵀ */
+      accel(&k->w, k->G, NULL, NULL, 0, k->LG);
+      mm(k->LG, 3, nn, 0, k->P, nn, nc, 0, k->NP);
+      size_t col = (size_t)a + 3 * (size_t)q;
+      for (int a2 = 0; a2 < 3; a2++)
+        for (int q2 = 0; q2 < nc; q2++)
+          k->Sys[col * dim + (size_t)a2 + 3 * (size_t)q2] = k->NP[a2 * nc + q2];
+    }
+  mm(k->Ndd0, 3, nn, 0, k->P, nn, nc, 0, k->NP);
+  for (int a = 0; a < 3; a++)
+    for (int q = 0; q < nc; q++)
+      k->rhs[a + 3 * q] = -k->NP[a * nc + q];
+}
+
+/* Lagrange multipliers Ω (LAPACK LU with a condition check) and F += Ω Pᵀ (eq. 99). */
+static tsg_status mf_multipliers(mf_work *k) {
+  const int nn = k->nn, nc = k->nc;
+  const lapack_int dim = 3 * nc;
+  mf_multiplier_system(k);
+  double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', dim, dim, k->Sys, dim);
+  lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, dim, dim, k->Sys, dim, k->ipiv);
+  double rcond = 0;
+  if (info == 0) LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', dim, k->Sys, dim, anorm, &rcond);
+  if (info != 0 || !(rcond > DBL_EPSILON)) return TSG_ERR_SINGULAR;
+  if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', dim, 1, k->Sys, dim, k->ipiv, k->rhs, dim) != 0)
+    return TSG_ERR_SINGULAR;
+  for (int a = 0; a < 3; a++)
+    for (int q = 0; q < nc; q++)
+      k->Om[a * nc + q] = k->rhs[a + 3 * q];
+  mm(k->Om, 3, nc, 0, k->P, nn, nc, 1, k->big); /* constraint force Ω Pᵀ (eq. 99) */
+  add_to(k->F, k->big, 3 * nn);
+  return TSG_OK;
+}
+
+tsg_status tsgi_matrix_form_accel(const tsg_model *m, double t, const double *n, const double *nd,
+                                  double *ndd) {
+  if (!m || !n || !nd || !ndd) return TSG_ERR_ARG;
+  if (!m->finalized) return TSG_ERR_STATE;
+  if (m->nb <= 0) return TSG_ERR_ARG;
+  mf_work k = {.m = m, .nb = m->nb, .nn = 2 * m->nb, .ns = m->ns, .nf = m->nfric};
+  if ((k.nc = mf_count_constraints(m)) < 0) return TSG_ERR_ARG;
+  tsg_status st = mf_alloc(&k);
+  if (!st) {
+    mf_connectivity(&k);
+    st = mf_bar_quantities(&k, n, nd);
+  }
+  if (!st) {
+    mf_strings(&k);
+    mf_ground(&k);
+    mf_fluid(&k, t);
+    mf_torques(&k);
+    const double *FRp = m->fluid.enabled ? k.FR : NULL;
+    accel(&k.w, k.F0, FRp, k.T, 1, k.Ndd0);
+    memcpy(k.F, k.F0, sizeof(double) * 3 * (size_t)k.nn);
+    if (k.nc > 0) st = mf_multipliers(&k);
+    if (!st) accel(&k.w, k.F, FRp, k.T, 1, k.Ndd);
+  }
+  if (!st) {
+    const int nb = k.nb;
+    for (int e = 0; e < k.nn; e++)
+      for (int c = 0; c < 3; c++)
+        ndd[3 * e + c] = k.Ndd[c * k.nn + COL(e)];
+  }
+  mf_free(&k);
+  return st;
+}
+#undef COL
