@@ -19,6 +19,7 @@ static void usage(FILE *f) {
              "  paper [-o DIR]              run the paper's numerical study with figures\n"
              "  plot DIR                    draw the figures of a run\n"
              "  prestress MODEL [--json F]  self-stress states, mechanisms, feasible prestress\n"
+             "  equilibrium MODEL [-o OUT]  static equilibrium (Newton); writes the model there\n"
              "\n"
              "  tsgflow COMMAND --help      options of a command\n"
              "  tsgflow --version           version\n"
@@ -67,7 +68,8 @@ int main(int argc, char **argv) {
               {"generate", cmd_generate},
               {"paper", cmd_paper},
               {"plot", cmd_plot},
-              {"prestress", cmd_statics}}; /* statics: cli/statics.c */
+              {"prestress", cmd_statics}, /* statics: cli/statics.c */
+              {"equilibrium", cmd_statics}};
   for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
     if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
   fprintf(stderr, "tsgflow: unknown command '%s' (try tsgflow --help)\n", cmd);

@@ -259,10 +259,100 @@ static int cmd_prestress(int argc, char **argv) {
   return code;
 }
 
+/* ---- equilibrium --------------------------------------------------------------------- */
+
+static void equilibrium_usage(FILE *f) {
+  fprintf(f, "usage: tsgflow equilibrium MODEL [-o OUT.yaml] [--update-rest-lengths]\n"
+             "\n"
+             "The static equilibrium of MODEL as given (gravity, loads, buoyancy, the drag of a\n"
+             "steady current, the ground, constraints) by Newton's method on the reduced\n"
+             "coordinates with the constrained tangent stiffness (sparse, KLU), slack strings\n"
+             "and a line search. Prints the residual, the largest node move, the string\n"
+             "tensions and bar compressions, and writes the model with the equilibrium nodes\n"
+             "(rest lengths explicit) to OUT.yaml (default: MODEL's name + .equilibrium.yaml).\n"
+             "  --update-rest-lengths  keep the given geometry; write the rest lengths that make\n"
+             "                         it an equilibrium (closest to the model's prestress)\n"
+             "exit status: 0 found, 2 bad input, 3 no equilibrium found (and why)\n");
+}
+
+/* MODEL.yaml -> MODEL.equilibrium.yaml (or .form.yaml) */
+static char *default_output(const char *model, const char *tag) {
+  size_t n = strlen(model);
+  const char *dot = strrchr(model, '.'), *slash = strrchr(model, '/');
+  if (!dot || (slash && dot < slash)) dot = model + n;
+  size_t stem = (size_t)(dot - model);
+  char *out = malloc(stem + strlen(tag) + 8);
+  if (out) snprintf(out, stem + strlen(tag) + 8, "%.*s.%s.yaml", (int)stem, model, tag);
+  return out;
+}
+
+static void equilibrium_print(const char *path, const tsg_model *m,
+                              const tsg_equilibrium_result *r) {
+  printf("%s: static equilibrium after %d Newton iterations\n", path, r->iterations);
+  printf("  residual        %.3g N (force scale %.3g N)\n", r->residual, r->force_scale);
+  printf("  max node move   %.6g m\n", r->max_move);
+  int *sn = malloc(sizeof(int) * 2 * ((size_t)r->strings + 1));
+  int *bn = malloc(sizeof(int) * 2 * ((size_t)r->bars + 1));
+  if (sn && bn) {
+    tsg_model_get_topology(m, bn, sn);
+    printf("  strings         %d, %d slack\n", r->strings, r->slack);
+    for (int s = 0; s < r->strings; s++)
+      printf("    string %-4d nodes %d-%d  tension %.6g N  rest length %.9g m\n", s + 1, sn[2 * s],
+             sn[2 * s + 1], r->tensions[s], r->rest_lengths[s]);
+    for (int i = 0; i < r->bars; i++)
+      printf("    bar %-7d nodes %d-%d  compression %.6g N\n", i + 1, bn[2 * i], bn[2 * i + 1],
+             r->bar_forces[i]);
+  }
+  free(sn);
+  free(bn);
+}
+
+static int cmd_equilibrium(int argc, char **argv) {
+  statics_args a;
+  int code = parse_args(argc, argv, "equilibrium", equilibrium_usage, &a);
+  if (code >= 0) return code;
+  char *out = a.out ? NULL : default_output(a.model, "equilibrium");
+  const char *path = a.out ? a.out : out;
+  if (!path) return EXIT_INTERNAL;
+  if ((code = check_output("equilibrium", a.model, path))) {
+    free(out);
+    return code;
+  }
+  tsg_model *m = load(a.model, &code);
+  if (!m) {
+    free(out);
+    return code;
+  }
+  tsg_equilibrium_options o = tsg_default_equilibrium_options();
+  o.update_rest_lengths = a.flag;
+  tsg_equilibrium_result r;
+  char err[1024];
+  tsg_status st = tsg_equilibrium(m, &o, &r, err, sizeof err);
+  if (st) {
+    fprintf(stderr, "%s: error: %s\n", a.model, err);
+    if (st == TSG_ERR_SOLVER) fprintf(stderr, "%s: nothing written\n", a.model);
+    code = cli_exit_for(st);
+  } else {
+    equilibrium_print(a.model, m, &r);
+    st = tsg_model_save_state(m, r.xyz, r.rest_lengths, path, err, sizeof err);
+    if (st) {
+      fprintf(stderr, "tsgflow equilibrium: error: %s\n", err);
+      code = cli_exit_for(st);
+    } else {
+      printf("  written         %s\n", path);
+    }
+  }
+  tsg_equilibrium_result_free(&r);
+  tsg_model_destroy(&m);
+  free(out);
+  return code;
+}
+
 /* ---- dispatch ------------------------------------------------------------------------ */
 
 int cmd_statics(int argc, char **argv) {
   if (!strcmp(argv[0], "prestress")) return cmd_prestress(argc, argv);
+  if (!strcmp(argv[0], "equilibrium")) return cmd_equilibrium(argc, argv);
   fprintf(stderr, "tsgflow: unknown statics command '%s'\n", argv[0]);
   return EXIT_USAGE;
 }

@@ -202,6 +202,22 @@ done:
   return count;
 }
 
+void tsgs_fluid_nodal(const tsg_model *m, int i, const double *n6, double *f6) {
+  const double *n1 = n6, *n2 = n6 + 3;
+  double b[3], r[3], z3[3] = {0, 0, 0}, fR[3], tR[3], t[3];
+  v3_sub(n2, n1, b);
+  v3_add(n1, n2, r);
+  v3_scale(r, 0.5, r);
+  double il2 = 1.0 / v3_dot(b, b);
+  tsgi_fluid_bar_in in = {b, z3, r, z3, z3, il2, m->L[i], m->dia[i], m->mA[i]};
+  tsgi_fluid_bar(&m->fluid, m->gravity, 0.0, &in, fR, tR);
+  v3_cross(tR, b, t); /* a torque τ⊥ is the couple ±(τ × b)/l² at the ends */
+  for (int k = 0; k < 3; k++) {
+    f6[k] = 0.5 * fR[k] - t[k] * il2;
+    f6[3 + k] = 0.5 * fR[k] + t[k] * il2;
+  }
+}
+
 void tsgs_external_forces(const tsg_model *m, const double *n, int fluid, double *f) {
   const size_t nc = (size_t)m->ncoord;
   double *zero = calloc(nc, sizeof(double));
@@ -217,19 +233,10 @@ void tsgs_external_forces(const tsg_model *m, const double *n, int fluid, double
   tsgi_nodal_forces(m, l0, n, zero, f, NULL);
   if (fluid && m->fluid.enabled)
     for (int i = 0; i < m->nb; i++) {
-      const double *n1 = n + 6 * i, *n2 = n1 + 3;
-      double b[3], r[3], z3[3] = {0, 0, 0}, fR[3], tR[3], t[3];
-      v3_sub(n2, n1, b);
-      v3_add(n1, n2, r);
-      v3_scale(r, 0.5, r);
-      double il2 = 1.0 / v3_dot(b, b);
-      tsgi_fluid_bar_in in = {b, z3, r, z3, z3, il2, m->L[i], m->dia[i], m->mA[i]};
-      tsgi_fluid_bar(&m->fluid, m->gravity, 0.0, &in, fR, tR);
-      v3_cross(tR, b, t); /* a torque τ⊥ is the couple ±(τ × b)/l² at the ends */
-      for (int k = 0; k < 3; k++) {
-        f[6 * i + k] += 0.5 * fR[k] - t[k] * il2;
-        f[6 * i + 3 + k] += 0.5 * fR[k] + t[k] * il2;
-      }
+      double f6[6];
+      tsgs_fluid_nodal(m, i, n + 6 * i, f6);
+      for (int k = 0; k < 6; k++)
+        f[6 * i + k] += f6[k];
     }
   free(zero);
   free(l0);

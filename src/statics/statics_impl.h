@@ -53,11 +53,32 @@ int tsgs_rank(const double *sv, int n, double tol);
 /// column-major). Writes q = Q c (members) and returns t, or NAN if the LP failed.
 double tsgs_feasible_lp(const tsg_model *m, const double *Q, int s, double *q);
 
+/// Nodal forces (6) of the fluid on bar i at rest, its ends at n6 (6), at t = 0.
+void tsgs_fluid_nodal(const tsg_model *m, int i, const double *n6, double *f6);
+
 /// Free external forces at rest at n (6 nb): gravity, loads, ground springs, fluid forces
 /// of bars at rest in the model's flow (t = 0), without strings. @p fluid 0 skips the fluid.
 void tsgs_external_forces(const tsg_model *m, const double *n, int fluid, double *f);
 
 /// All forces at rest at n (6 nb): external forces plus strings with rest lengths l0.
 void tsgs_rest_forces(const tsg_model *m, const double *l0, const double *n, int fluid, double *f);
+
+/// The Newton solver of the equilibrium (src/statics/newton.c): unknowns x = [q; λ]
+/// (reduced coordinates, bar-length multipliers), rest lengths l0.
+typedef struct tsgs_newton tsgs_newton;
+tsg_status tsgs_newton_create(const tsg_model *m, const double *l0, tsgs_newton **out);
+void tsgs_newton_destroy(tsgs_newton **w);
+/// Residual R(x) (nr + nb): generalised forces P⊥ᵀ(f + Gᵀλ) and bar-length errors
+/// (‖b‖² − L²)/(2L); fills the full coordinates n (6 nb) if not NULL.
+void tsgs_newton_residual(tsgs_newton *w, const double *x, double *R, double *n);
+/// Solve J(x) dx = −R (sparse KLU; a dense minimum-norm least-squares solve when J is
+/// singular). *singular is set when J was singular. Returns TSG_ERR_NOMEM/TOO_LARGE.
+tsg_status tsgs_newton_step(tsgs_newton *w, const double *x, const double *R, double *dx,
+                            int *singular);
+
+/// Member tensions t (members; bars: tension, so −compression) balancing the external
+/// forces at n in least squares, closest to t0 (NULL: 0) with bar weight 1e-3; returns
+/// the largest residual force (N), or −1 on failure (out of memory, too large).
+double tsgs_balance(const tsg_model *m, const double *n, const double *t0, double *t);
 
 #endif

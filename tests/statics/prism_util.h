@@ -10,7 +10,9 @@
 
 #include "tsgflow.h"
 
-static tsg_model *test_prism(int p, double twist_deg, double lambda, int fix_bottom) {
+/* gamma_v < 0: the equilibrium value λ */
+static tsg_model *test_prism_gv(int p, double twist_deg, double lambda, int fix_bottom,
+                                double gamma_v) {
   const double pi = 3.14159265358979323846, r = 0.25, h = 0.5;
   tsg_model *m = NULL;
   if (tsg_model_create(&m)) return NULL;
@@ -19,7 +21,7 @@ static tsg_model *test_prism(int p, double twist_deg, double lambda, int fix_bot
     double x[3] = {r * cos(a), r * sin(a), k >= p ? h : 0.0};
     tsg_model_add_node(m, x, NULL);
   }
-  double g_ring = lambda / (2.0 * sin(pi / p)), g_v = lambda;
+  double g_ring = lambda / (2.0 * sin(pi / p)), g_v = gamma_v < 0 ? lambda : gamma_v;
   for (int ring = 0; ring < 2; ring++)
     for (int i = 0; i < p; i++) {
       tsg_string_def s = tsg_default_string();
@@ -55,6 +57,10 @@ static tsg_model *test_prism(int p, double twist_deg, double lambda, int fix_bot
     tsg_model_add_constraint(m, &c);
   }
   return m;
+}
+
+static tsg_model *test_prism(int p, double twist_deg, double lambda, int fix_bottom) {
+  return test_prism_gv(p, twist_deg, lambda, fix_bottom, -1);
 }
 
 #endif
