@@ -18,8 +18,8 @@
  * Errors: the first one wins and becomes the single line
  * "FILE:LINE:COL: error: MESSAGE" in the caller's buffer.
  */
+#include "io/prescan.h"
 #include "tsgflow.h"
-#include "ytree.h"
 
 #include <errno.h>
 #include <libfyaml.h>
@@ -41,6 +41,21 @@
 
 /* ---- the tree --------------------------------------------------------------------- */
 
+enum { Y_SCALAR, Y_SEQ, Y_MAP };
+
+typedef struct ynode {
+  struct ynode *next; /* next sibling */
+  union {
+    struct ynode *first; /* collection: list items, or mapping keys and values alternating */
+    const char *text;    /* scalar: its text, not NUL-terminated (in the input or the arena) */
+  } u;
+  unsigned len;        /* scalar: text length; collection: number of children */
+  int line, col;       /* 1-based position of the node's first character */
+  unsigned char kind;  /* Y_SCALAR, Y_SEQ or Y_MAP */
+  unsigned char plain; /* scalar: plain style, so it may be a number, a boolean or null */
+  unsigned char flow;  /* collection: flow style, [..] or {..} */
+  unsigned char block; /* scalar: a block scalar (| or >), whose text is not kept */
+} ynode;
 
 typedef struct chunk {
   struct chunk *next;
@@ -1266,89 +1281,10 @@ static const char *single_quoted_text(loader *L, struct fy_token *tok, const cha
   return out;
 }
 
-/* Flow collections nested so deep that libfyaml's scanner would allocate for every
- * level before the parser's depth check (a 4 MiB line of '[' needs gigabytes) are found
- * here first, by a scan that skips quoted scalars and comments. It reports the same
- * error as the parser, at the opening bracket one level past the limit; it only stops
- * inputs far deeper than the limit, which the parser catches otherwise. */
-#define PRESCAN_MAX_DEPTH 1000
-static int prescan_flow_depth(loader *L, const char *buf, size_t len) {
-  int depth = 0, line = 1, col = 1, at_line = 0, at_col = 0;
-  int indent = 0, line_start = 1; /* indentation of this line; only spaces so far */
-  int block_indent = -1;          /* inside a block scalar's body: its key's indent */
-  char last = '\n';               /* last significant character of the line */
-  int prev_opener = 0;            /* the character just before was a counted bracket */
-  for (size_t i = 0; i < len; i++, col++) {
-    char c = buf[i];
-    if (c == '\n') {
-      line++;
-      col = 0;
-      indent = 0;
-      line_start = 1;
-      last = '\n';
-      prev_opener = 0;
-      continue;
-    }
-    if (line_start && c == ' ') {
-      indent++;
-      continue;
-    }
-    if (line_start) {
-      line_start = 0;
-      if (block_indent >= 0 && indent > block_indent) { /* a line of block text */
-        while (i + 1 < len && buf[i + 1] != '\n')
-          i++, col++;
-        continue;
-      }
-      block_indent = -1;
-    }
-    int opener = 0;
-    const char pc = i ? buf[i - 1] : '\n';
-    if (c == '#' && (pc == ' ' || pc == '\t' || pc == '\n')) {
-      while (i + 1 < len && buf[i + 1] != '\n')
-        i++, col++;
-    } else if ((c == '|' || c == '>') && (last == ':' || last == '-' || last == '\n')) {
-      /* a block scalar when only indicators and a comment follow on this line */
-      size_t k = i + 1;
-      while (k < len && strchr("+-0123456789", buf[k]) && buf[k])
-        k++;
-      while (k < len && (buf[k] == ' ' || buf[k] == '\t'))
-        k++;
-      if (k >= len || buf[k] == '\n' || buf[k] == '#') block_indent = indent;
-    } else if ((c == '\'' || c == '"') && strchr(" \t\n[{,:-?", pc) != NULL) {
-      /* a quoted scalar starts at a token boundary; an apostrophe inside a word does not */
-      for (i++, col++; i < len; i++, col++) {
-        if (buf[i] == '\n') line++, col = 0;
-        if (c == '"' && buf[i] == '\\')
-          i++, col++;
-        else if (buf[i] == c) {
-          if (c == '\'' && i + 1 < len && buf[i + 1] == '\'')
-            i++, col++;
-          else
-            break;
-        }
-      }
-    } else if ((c == '[' || c == '{') &&
-               (prev_opener || (strchr(" \t\n,:", pc) && strchr("\n[{,:-?", last)))) {
-      /* a flow collection starts at a token boundary, not inside a plain scalar */
-      opener = 1;
-      if (++depth == LOAD_MAX_DEPTH + 1) at_line = line, at_col = col;
-      if (depth > PRESCAN_MAX_DEPTH) {
-        fail_pos(L, TSG_ERR_INPUT, at_line, at_col, "nesting deeper than %d levels",
-                 LOAD_MAX_DEPTH);
-        return 1;
-      }
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      depth--;
-    }
-    prev_opener = opener;
-    if (c != ' ' && c != '\t') last = c;
-  }
-  return 0;
-}
-
 static int parse_tree(loader *L, const char *buf, size_t len, int json) {
-  if (prescan_flow_depth(L, buf, len)) return 1;
+  tsgi_prescan_result pre; /* bounded loading: src/io/prescan.c (buf is the loader's copy) */
+  if (tsgi_prescan((char *)buf, len, LOAD_MAX_DEPTH, &pre))
+    return fail_pos(L, TSG_ERR_INPUT, pre.line, pre.col, "%s", pre.message), 1;
   struct fy_diag_cfg dc;
   fy_diag_cfg_default(&dc);
   dc.fp = NULL; /* never stderr: messages go to diag_output, errors are collected */
@@ -1490,23 +1426,7 @@ static int ends_with_json(const char *path) {
          lower(e[4]) == 'n';
 }
 
-/* A NUL-terminated copy of a caller's text (tsg_model_load_ex), within the size limit. */
-static tsg_status copy_text(loader *L, const char *text, size_t n, char **out, size_t *out_len) {
-  if (n > LOAD_MAX_BYTES)
-    return fail_pos(L, TSG_ERR_TOO_LARGE, 0, 0, "the text is too large (the limit is 64 MiB)");
-  if (!(*out = malloc(n + 1))) return fail_pos(L, TSG_ERR_NOMEM, 0, 0, "out of memory");
-  memcpy(*out, text, n);
-  (*out)[n] = 0;
-  *out_len = n;
-  return TSG_OK;
-}
-
 tsg_status tsg_model_load(const char *path, tsg_model **out, char *err, size_t err_size) {
-  return tsgi_model_load(path, NULL, 0, NULL, out, err, err_size);
-}
-
-tsg_status tsgi_model_load(const char *path, const char *text, size_t text_len,
-                           tsgi_overrides *ov, tsg_model **out, char *err, size_t err_size) {
   if (err && err_size) err[0] = 0;
   if (out) *out = NULL;
   if (!path || !out) {
@@ -1521,15 +1441,14 @@ tsg_status tsgi_model_load(const char *path, const char *text, size_t text_len,
 
   char *buf = NULL;
   size_t len = 0;
-  if (text ? copy_text(&L, text, text_len, &buf, &len) : read_all(&L, &buf, &len)) return L.st;
+  if (read_all(&L, &buf, &len)) return L.st;
 
   /* numbers are read with strtod: make its decimal point '.', whatever the caller's
      locale (per thread, so other threads are not affected) */
   locale_t cloc = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
   locale_t prev = cloc ? uselocale(cloc) : (locale_t)0;
 
-  if (!check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path)) &&
-      !(ov && (L.st = tsgi_overrides_apply(ov, &L.root)) != TSG_OK)) {
+  if (!check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path))) {
     tsg_status st = tsg_model_create(&L.m);
     if (st)
       fail_pos(&L, st, 0, 0, "%s", st == TSG_ERR_NOMEM ? "out of memory" : tsg_status_string(st));
