@@ -121,3 +121,9 @@ foreach(tgt tsgflow_static tsgflow_shared)
 endforeach()
 install(FILES include/tsgflow_statics.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # ---- end statics ----
+# ---- ThreadSanitizer test of the thread model (H2): after every block that adds to the
+# library (HDF5), since it rebuilds the library with -fsanitize=thread ----
+if(TSG_BUILD_TESTS)
+  add_subdirectory(tests/integration)
+endif()
+# ---- end ThreadSanitizer test ----
