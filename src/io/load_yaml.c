@@ -1101,8 +1101,8 @@ static const ynode *error_site(const loader *L) {
 /* ---- reading and parsing ---------------------------------------------------------- */
 
 static tsg_status read_all(loader *L, char **out, size_t *out_len) {
-  FILE *f = fopen(L->path, "rb");
-  if (!f) return fail_pos(L, TSG_ERR_IO, 0, 0, "cannot open: %s", strerror(errno));
+  FILE *f = tsgi_open_input(L->path); /* never blocks on a FIFO: src/io/prescan.c */
+  if (!f) return fail_pos(L, TSG_ERR_IO, 0, 0, "cannot open: %s", tsgi_open_error(errno));
   struct stat sb;
   size_t cap = 4096, len = 0;
   if (fstat(fileno(f), &sb) == 0) {

@@ -11,8 +11,12 @@
  * quoted scalar, a lone CR). */
 #include "io/prescan.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 /* blanks after a closing bracket or quote followed by other text: longer runs refused */
 #define RUN_MAX 16
@@ -313,4 +317,24 @@ int tsgi_prescan(char *buf, size_t len, int depth_limit, tsgi_prescan_result *r)
     }
   }
   return err;
+}
+
+const char *tsgi_open_error(int e) {
+  return e == ENODEV ? "not a regular file (a FIFO or a socket is no model file)" : strerror(e);
+}
+
+FILE *tsgi_open_input(const char *path) {
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return NULL;
+  struct stat sb;
+  if (fstat(fd, &sb) || !(S_ISREG(sb.st_mode) || S_ISCHR(sb.st_mode) || S_ISDIR(sb.st_mode))) {
+    close(fd);
+    errno = ENODEV; /* tsgi_open_error() */
+    return NULL;
+  }
+  int fl = fcntl(fd, F_GETFL);
+  if (fl >= 0) (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK); /* a device reads as usual */
+  FILE *f = fdopen(fd, "rb");
+  if (!f) close(fd);
+  return f;
 }

@@ -5,6 +5,7 @@
 #define TSG_IO_PRESCAN_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* Flow nesting refused by the pre-scan (the parser's own limit is 64 levels). */
 #define TSGI_PRESCAN_MAX_DEPTH 1000
@@ -23,5 +24,12 @@ typedef struct {
  * bracket or quote followed by other text (invalid YAML). @p depth_limit is the depth
  * named in the message. */
 int tsgi_prescan(char *buf, size_t len, int depth_limit, tsgi_prescan_result *r);
+
+/* Open a model file for reading without blocking (O_NONBLOCK: a FIFO with no writer
+ * would block open() and read()); regular files, directories (refused by the caller) and
+ * character devices (read up to the size limit) are opened, a FIFO or a socket fails
+ * with errno ENODEV. NULL with errno on failure; tsgi_open_error() says why. */
+FILE *tsgi_open_input(const char *path);
+const char *tsgi_open_error(int e);
 
 #endif
