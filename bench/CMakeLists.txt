@@ -8,10 +8,14 @@ foreach(name ${TSG_BENCH_PROGRAMS})
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
     TSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS})
-  if(TSG_OPENMP)
-    target_link_libraries(${name} PRIVATE OpenMP::OpenMP_C)
-  endif()
 endforeach()
+
+# Whole-process timing (paired rounds of several commands): needs nothing of tsgflow.
+add_executable(proc_time proc_time.c)
+target_include_directories(proc_time PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(proc_time PRIVATE ${TSG_WARN})
+target_compile_definitions(proc_time PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(proc_time PRIVATE m)
 
 # Side by side with MuJoCo, only where Debian's libmujoco-dev (or another MuJoCo) is found.
 find_package(mujoco QUIET)
@@ -22,7 +26,10 @@ if(mujoco_FOUND)
   target_compile_definitions(mujoco_compare PRIVATE _POSIX_C_SOURCE=200809L
     TSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(mujoco_compare PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS} mujoco::mujoco)
-  message(STATUS "bench: MuJoCo ${mujoco_VERSION} found, building mujoco_compare")
+  add_executable(mujoco_run mujoco_run.c) # a MuJoCo user's program, for process timing
+  target_compile_options(mujoco_run PRIVATE ${TSG_WARN})
+  target_link_libraries(mujoco_run PRIVATE mujoco::mujoco)
+  message(STATUS "bench: MuJoCo ${mujoco_VERSION} found, building mujoco_compare and mujoco_run")
 else()
   message(STATUS "bench: MuJoCo not found, mujoco_compare not built")
 endif()

@@ -527,7 +527,21 @@ static void tower_vacuum_check(int bars, double T) {
   tsg_model_destroy(&m);
 }
 
+/* --write-ex1-mjcf FILE H: Ex. 1 in water as MJCF with timestep H, for mujoco_run. */
+static int write_ex1_mjcf(const char *path, double h) {
+  tsg_model *m = ex1_model(1);
+  char *xml = m ? make_mjcf(m, 1, h, 1) : NULL;
+  FILE *f = xml ? fopen(path, "w") : NULL;
+  int ok = f && fputs(xml, f) >= 0;
+  if (f && fclose(f)) ok = 0;
+  free(xml);
+  tsg_model_destroy(&m);
+  return ok ? 0 : 1;
+}
+
 int main(int argc, char **argv) {
+  if (argc == 4 && !strcmp(argv[1], "--write-ex1-mjcf"))
+    return write_ex1_mjcf(argv[2], atof(argv[3]));
   int quick = argc > 1 && !strcmp(argv[1], "--quick");
   printf("MuJoCo %s; tsgflow %s. One process, one core.\n\n", mj_versionString(), tsg_version());
   ex1(0, quick ? 1 : 5, 1e-6);

@@ -58,6 +58,33 @@ if [ -x "$BIN/mujoco_compare" ]; then
   MJ=$("$BIN/mujoco_compare" $([ "$QUICK" = 1 ] && echo --quick) 2>&1) || MJ="mujoco_compare failed: $MJ"
 fi
 
+# ---- 5. whole processes, paired rounds (bench/proc_time.c) -----------------------------
+# start-up (the spawn floor /bin/true, `tsgflow --version`, a run of 1 ms), and Ex. 1 in
+# water at 1e-6 m as a user runs it: `tsgflow run` at the loosest dp45 rtol of section 3
+# against mujoco_run (Ex. 1 as MJCF at the largest RK4 step reaching 1e-6 m in section 4),
+# both writing their trajectory every 0.01 s.
+PROC=""
+if [ -x "$BIN/proc_time" ] && [ -x "$BUILD/tsgflow" ]; then
+  MODEL=$SRC/tests/cli/data/prism_water.yaml
+  RT=$(awk -F, '$1 == "ex1" && $2 == "dp45" { print $3 }' "$EX1")
+  RT=${RT:-1e-5}
+  AT=$(awk -v r="$RT" 'BEGIN { printf "%g", r / 100 }')
+  PD=$(mktemp -d)
+  set -- -- true /bin/true -- version "$BUILD/tsgflow" --version \
+    -- run_1ms "$BUILD/tsgflow" run "$MODEL" --t-end 0.001 -o "$PD/a" --quiet --no-progress \
+    -- ex1_tsgflow "$BUILD/tsgflow" run "$MODEL" --rtol "$RT" --atol "$AT" -o "$PD/b" --quiet --no-progress
+  MJH=""
+  if [ -x "$BIN/mujoco_run" ] && [ -x "$BIN/mujoco_compare" ]; then
+    MJH=$(echo "$MJ" | awk -F'|' '/Ex\. 1 in water/ { w = 1 }
+      w && /^\| MuJoCo/ && /h = / { sub(/.*h = /, "", $3); sub(/ s.*/, "", $3); print $3; exit }')
+    MJH=${MJH:-0.00142857142857}
+    "$BIN/mujoco_compare" --write-ex1-mjcf "$PD/ex1.xml" "$MJH"
+    set -- "$@" -- ex1_mujoco "$BIN/mujoco_run" "$PD/ex1.xml" 5 0.01 "$PD/mj.csv"
+  fi
+  PROC=$("$BIN/proc_time" --rounds "$([ "$QUICK" = 1 ] && echo 5 || echo 31)" --csv "$@")
+  rm -rf "$PD"
+fi
+
 # ---- the table ---------------------------------------------------------------------------
 fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30000
   awk -F, -v k="$1" -v col="$2" 'NR > 1 && $1 == k && $2 >= 30 && $2 <= 30000 && $col > 0 {
@@ -113,6 +140,24 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
     echo "## Side by side with MuJoCo (bench/mujoco_compare.c)"
     echo
     echo "$MJ"
+  fi
+  if [ -n "$PROC" ]; then
+    echo
+    echo "## Whole processes, side by side (bench/proc_time.c, paired rounds)"
+    echo
+    echo "Ex. 1 in water, 5 s, 1e-6 m on nodes 4-6: \`tsgflow run\` (dp45, rtol $RT, atol $AT) and"
+    echo "mujoco_run (RK4, h = ${MJH:-n/a} s), each writing its trajectory every 0.01 s."
+    echo "CPU = user + system of the process and its threads."
+    echo
+    echo "| process | runs | wall median (ms) | wall min (ms) | CPU median (ms) | CPU min (ms) |"
+    echo "|---|---:|---:|---:|---:|---:|"
+    echo "$PROC" | awk -F, '{ printf "| %s | %d | %.2f | %.2f | %.2f | %.2f |\n", $2, $3, $4, $5, $6, $7 }'
+    echo "$PROC" | awk -F, '{ w[$2] = $4; c[$2] = $6 }
+      END { if (("ex1_mujoco" in w) && w["ex1_tsgflow"] > 0)
+              printf "\nMuJoCo / tsgflow, whole process: %.2f× (wall median), %.2f× (CPU median).\n",
+                w["ex1_mujoco"] / w["ex1_tsgflow"], c["ex1_mujoco"] / c["ex1_tsgflow"]
+            printf "Start-up of a run above the spawn floor (run_1ms - true, CPU median): %.2f ms; of tsgflow --version: %.2f ms.\n",
+              c["run_1ms"] - c["true"], c["version"] - c["true"] }'
   fi
   echo
   echo "Total benchmark time: $(($(date +%s) - start)) s."
