@@ -85,3 +85,52 @@ tsg_status tsgi_modes(const tsg_model *m, const double *n, tsgi_mode *modes, int
   tsgi_dyn_destroy(&d);
   return st;
 }
+
+tsg_status tsgi_linearize(const tsg_model *m, const double *n, const double *T, int k, double *Aq,
+                          double *Av) {
+  const int nr = m->nr;
+  const size_t nc = (size_t)m->ncoord;
+  tsgi_dyn *d = NULL;
+  tsg_status st = tsgi_dyn_create(m, TSG_SOLVER_AUTO, &d);
+  if (st) return st;
+  double *q = malloc(sizeof(double) * ((size_t)nr + 1)),
+         *qp = malloc(sizeof(double) * ((size_t)nr + 1));
+  double *nf = malloc(sizeof(double) * nc), *vf = calloc(nc, sizeof(double));
+  double *a1 = malloc(sizeof(double) * ((size_t)nr + 1));
+  double *a2 = malloc(sizeof(double) * ((size_t)nr + 1));
+  if (!q || !qp || !nf || !vf || !a1 || !a2) st = TSG_ERR_NOMEM;
+  double scale = 0;
+  for (int i = 0; i < m->nb; i++)
+    scale = fmax(scale, m->L[i]);
+  if (!st) tsgi_reduce(m, n, q);
+  for (int j = 0; j < k && !st; j++) {
+    const double *t = T + (size_t)j * nr;
+    for (int kind = 0; kind < 2 && !st; kind++) { /* 0: positions, 1: velocities */
+      double h = kind ? 1e-6 : 1e-6 * scale;
+      for (int sgn = 0; sgn < 2 && !st; sgn++) {
+        double e = sgn ? -h : h;
+        for (int i = 0; i < nr; i++)
+          qp[i] = kind ? e * t[i] : q[i] + e * t[i];
+        if (kind) {
+          memcpy(nf, n, sizeof(double) * nc);
+          tsgi_expand(m, qp, vf, 1);
+        } else {
+          tsgi_expand(m, qp, nf, 0);
+          memset(vf, 0, sizeof(double) * nc);
+        }
+        st = tsgi_dyn_eval(d, 0.0, nf, vf, NULL, sgn ? a2 : a1);
+      }
+      double *out = (kind ? Av : Aq) + (size_t)j * nr;
+      for (int i = 0; i < nr && !st; i++)
+        out[i] = (a1[i] - a2[i]) / (2 * h);
+    }
+  }
+  free(q);
+  free(qp);
+  free(nf);
+  free(vf);
+  free(a1);
+  free(a2);
+  tsgi_dyn_destroy(&d);
+  return st;
+}

@@ -18,4 +18,12 @@ typedef struct {
 /// frequency. @p modes must hold model->nr entries; *count receives the number found.
 tsg_status tsgi_modes(const tsg_model *m, const double *n, tsgi_mode *modes, int *count);
 
+/// Directional derivatives of the reduced accelerations q̈(q, q̇) at rest at bar-end
+/// coordinates @p n, along the @p k columns of @p T (nr × k, column-major): Aq = ∂q̈/∂q T
+/// and Av = ∂q̈/∂q̇ T (nr × k each), by central differences of the equations of motion
+/// (added mass, fluid forces, string damping, joint friction and the ground included as
+/// the model has them). Used by tsg_modes() (src/statics/modes.c).
+tsg_status tsgi_linearize(const tsg_model *m, const double *n, const double *T, int k, double *Aq,
+                          double *Av);
+
 #endif

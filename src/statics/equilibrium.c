@@ -144,6 +144,26 @@ static void initial_lambda(tsgs_newton *w, const tsg_model *m, double *x) {
   free(sv);
 }
 
+double tsgs_static_residual(const tsg_model *m, const double *n) {
+  tsgs_newton *w = NULL;
+  int N = m->nr + m->nb;
+  double *x = malloc(sizeof(double) * ((size_t)N + 1)),
+         *R = malloc(sizeof(double) * ((size_t)N + 1));
+  double res = NAN;
+  if (x && R && !tsgs_newton_create(m, NULL, &w)) {
+    tsgs_reduce(m, n, x);
+    initial_lambda(w, m, x);
+    tsgs_newton_residual(w, x, R, NULL);
+    res = 0;
+    for (int i = 0; i < m->nr; i++)
+      res = fmax(res, fabs(R[i]));
+  }
+  tsgs_newton_destroy(&w);
+  free(x);
+  free(R);
+  return res;
+}
+
 typedef struct {
   const tsg_model *m;
   tsgs_newton *w;

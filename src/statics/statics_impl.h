@@ -81,4 +81,8 @@ tsg_status tsgs_newton_step(tsgs_newton *w, const double *x, const double *R, do
 /// the largest residual force (N), or −1 on failure (out of memory, too large).
 double tsgs_balance(const tsg_model *m, const double *n, const double *t0, double *t);
 
+/// Largest generalised force (N) at rest at n with the bar forces that balance it best
+/// (least squares): the static residual of a state.
+double tsgs_static_residual(const tsg_model *m, const double *n);
+
 #endif
