@@ -91,6 +91,8 @@ typedef struct {
   tsg_rest_kind rest_kind; ///< meaning of rest_value
   double rest_value;       ///< see ::tsg_rest_kind
   double strain_limit;     ///< run fails if (l - l0)/l0 exceeds it; <= 0: no limit
+  double diameter;         ///< m, >= 0: pressure drag and Taylor friction of a cylinder of
+                           ///< this diameter in a fluid (0, the default: none)
 } tsg_string_def;
 
 /// Constraint kinds.
@@ -112,13 +114,16 @@ typedef struct {
   double friction; ///< joint friction η, N·m·s, >= 0 (eq. 49-50)
 } tsg_constraint_def;
 
-/// Ground: a frictionless spring-damper on every node below `height` (paper §6.3).
+/// Ground: a spring-damper on every node below `height` (paper §6.3), with Coulomb
+/// friction when `friction` > 0 (issue #10 §3).
 typedef struct {
-  int enabled;      ///< nonzero to enable
-  double height;    ///< m (z of the ground plane)
-  double stiffness; ///< kg, N/m (default 3000)
-  double damping;   ///< cg, N·s/m (default 3)
-  int clamp;        ///< nonzero (default): normal force clamped >= 0; 0: Kelvin-Voigt
+  int enabled;          ///< nonzero to enable
+  double height;        ///< m (z of the ground plane)
+  double stiffness;     ///< kg, N/m (default 3000)
+  double damping;       ///< cg, N·s/m (default 3)
+  int clamp;            ///< nonzero (default): normal force clamped >= 0; 0: Kelvin-Voigt
+  double friction;      ///< Coulomb coefficient µ >= 0: tangential force µ N (default 0)
+  double slip_velocity; ///< m/s, > 0: regularisation of the Coulomb law (default 1e-3)
 } tsg_ground_def;
 
 /// Kinds of fluid velocity field u(x, t).
@@ -127,6 +132,16 @@ typedef enum {
   TSG_FLOW_SHEAR = 1,   ///< u = velocity * (z - shear_z0)/shear_h clipped to [0, 1] (beyond)
   TSG_FLOW_WAVE = 2     ///< velocity + linear deep-water Airy wave along x (beyond)
 } tsg_flow_kind;
+
+/// Laws of the velocity-dependent added-mass force (docs/physics.md). With normal added
+/// mass mA, ê = b/l and v relative to the fluid, vt = (v·ê) ê, vn = v − vt:
+typedef enum {
+  TSG_ADDED_MASS_CROSSFLOW = 0, ///< F = −mA an + mA (ω × vt), τ = −(mA l²/12) ω̇ (default)
+  TSG_ADDED_MASS_KIRCHHOFF = 1, ///< crossflow + the axial term mA ((ω × ê)·vn) ê and the
+                                ///< Munk moment −mA (vt × vn) (potential flow)
+  TSG_ADDED_MASS_MORISON = 2,   ///< F = −mA an, no velocity coupling (segment-wise −m' an(s))
+  TSG_ADDED_MASS_PAPER = 3      ///< the paper's: + c_coupling mA (ω × vt), c_coupling = 2
+} tsg_added_mass_model;
 
 /// Fluid surrounding the structure (paper §3). Disabled means vacuum.
 typedef struct {
@@ -148,7 +163,18 @@ typedef struct {
   double wave_height;   ///< m, wave height H (crest to trough)
   double wave_period;   ///< s
   double wave_depth_z0; ///< m, z of the still water surface for the wave field
+  tsg_added_mass_model added_mass_model; ///< default crossflow (c_coupling is used by paper)
+  int has_surface; ///< nonzero: free surface at z = surface (+ η with a wave); no fluid
+                   ///< above it (air neglected). 0 (default): the fluid fills space
+  double surface;  ///< m, still-water level when has_surface
 } tsg_fluid_def;
+
+/// A point mass (payload) at a node (issue #10 §5).
+typedef struct {
+  int node;        ///< 1-based node
+  double mass;     ///< kg, > 0
+  double diameter; ///< m, >= 0: a sphere's buoyancy and drag in a fluid (0: none)
+} tsg_mass_def;
 
 /// Integration methods.
 typedef enum {
@@ -212,6 +238,11 @@ TSG_API tsg_status tsg_model_add_bar(tsg_model *model, const tsg_bar_def *bar);
 TSG_API tsg_status tsg_model_add_string(tsg_model *model, const tsg_string_def *string);
 /// Add a constraint.
 TSG_API tsg_status tsg_model_add_constraint(tsg_model *model, const tsg_constraint_def *c);
+/// Default point mass (node 0: to be set, mass 0: to be set, no diameter).
+TSG_API tsg_mass_def tsg_default_mass(void);
+/// Add a point mass. At a bar end it is part of that bar's mass; at a node on no bar it
+/// makes the node a particle (three coordinates, strings and loads only).
+TSG_API tsg_status tsg_model_add_mass(tsg_model *model, const tsg_mass_def *mass);
 /// Add a constant external force @p force (N) at 1-based @p node.
 TSG_API tsg_status tsg_model_add_load(tsg_model *model, int node, const double force[3]);
 /// Set the initial velocity (m/s) of 1-based @p node (default zero).
@@ -373,6 +404,12 @@ typedef struct {
   double work_fluid;    ///< work of all fluid forces (drag, added mass, buoyancy)
   double work_ground;   ///< work of ground damping (and clamping)
   double work_friction; ///< work of joint friction
+  /* fluid books (issue #10 §6, H4): work_fluid = work_fluid_dissipation + work_fluid_exchange */
+  double work_fluid_dissipation; ///< work of drag and Taylor friction on the velocity relative
+                                 ///< to the fluid: <= 0 always (−dissipated)
+  double work_fluid_exchange;    ///< the rest: added mass, buoyancy, Froude-Krylov, the current
+  double fluid_kinetic;          ///< added-mass kinetic energy of the fluid (J), ½ mA‖vn‖² +
+                                 ///< ½ (mA l²/12)‖ω‖² per bar, v relative to the fluid
 } tsg_energy;
 
 /// Counters and measured errors of a simulation.

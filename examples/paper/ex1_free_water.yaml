@@ -28,5 +28,5 @@ constraints:
   - {fix: 2}
   - {fix: 3}
 gravity: [0, 0, 0]
-fluid: {density: 1000, viscosity: 0.001, velocity: [0, 0, 0], coefficients: {tangential: 1, pressure: 1, added_mass: 1, coupling: 2}, buoyancy: false}
+fluid: {density: 1000, viscosity: 0.001, velocity: [0, 0, 0], coefficients: {tangential: 1, pressure: 1, added_mass: 1, coupling: 2}, buoyancy: false, added_mass_model: paper}
 simulation: {t_end: 5, output_dt: 0.01, method: dp45, rtol: 1.0e-08, atol: 1.0e-10}

@@ -4,7 +4,8 @@
  * vn = H v the normal part. Eq. 33-35:
  *   fR = −cp (ρ/2) l d ‖vn‖ vn + c_c mA (ω × vt) − 2.7 ct l √(ρ µ d ‖vn‖) vt
  *   τR = −(1/12) cp ρ d l³ ‖vn‖ ω
- * with c_c = +2 by default (MODEL.md: sign from the physics, Lighthill's factor 2).
+ * with c_c = 1 (crossflow, the default; kirchhoff adds an axial force and the Munk
+ * moment), 0 (morison) or the paper's coefficients.coupling = +2 (paper).
  */
 #include "fluid/fluid.h"
 
@@ -94,6 +95,26 @@ static void centre_forces(const tsg_fluid_def *f, const double *vt, const double
   v3_scale(in->omega, -f->c_pressure * rho * d * l * l * l * vn_norm / 12.0, tauR); /* eq. 29 */
 }
 
+/* The velocity-dependent added-mass terms of f->added_mass_model (docs/physics.md); the
+ * −mA an and −(mA l²/12) ω̇ parts are in the mass matrix. All laws but paper and morison
+ * do exactly the work −dT_f/dt with T_f = ½ mA ‖vn‖² + ½ (mA l²/12) ‖ω‖². */
+static void added_mass_coupling(const tsg_fluid_def *f, const tsgi_fluid_bar_in *in,
+                                const double *vt, const double *vn, double fR[3], double tauR[3]) {
+  double c = f->added_mass_model == TSG_ADDED_MASS_PAPER     ? f->c_coupling
+             : f->added_mass_model == TSG_ADDED_MASS_MORISON ? 0.0
+                                                             : 1.0;
+  if (c == 0.0) return;
+  double wxvt[3];
+  v3_cross(in->omega, vt, wxvt);
+  v3_axpy(c * in->mA, wxvt, fR); /* the fluid's normal momentum turning with the bar */
+  if (f->added_mass_model != TSG_ADDED_MASS_KIRCHHOFF) return;
+  double wxb[3], munk[3];
+  v3_cross(in->omega, in->b, wxb);                           /* l (ω × ê) */
+  v3_axpy(in->mA * v3_dot(wxb, vn) * in->inv_l2, in->b, fR); /* mA ((ω × ê)·vn) ê */
+  v3_cross(vt, vn, munk);
+  v3_axpy(-in->mA, munk, tauR); /* Munk moment −mA (vt × vn) */
+}
+
 void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,
                     const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
   double u[3], dudt[3], v[3], vt[3], vn[3];
@@ -105,10 +126,7 @@ void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,
     strip_forces(f, g, t, in, fR, tauR);
   else
     centre_forces(f, vt, vn, in, fR, tauR);
-  /* added-mass coupling of axial sliding and rotation (eq. 28, MODEL.md §2) */
-  double wxvt[3];
-  v3_cross(in->omega, vt, wxvt);
-  v3_axpy(f->c_coupling * in->mA, wxvt, fR);
+  added_mass_coupling(f, in, vt, vn, fR, tauR);
   const double volume = TSG_PI * 0.25 * in->d * in->d * in->L;
   if (f->buoyancy) v3_axpy(-f->density * volume, g, fR); /* beyond: ρ g V, up against gravity */
   if (f->flow == TSG_FLOW_WAVE) {

@@ -24,6 +24,18 @@ double tsgi_string_tension(const tsg_model *m, const double *l0, int s, const do
   return t > 0 ? t : 0.0;
 }
 
+/* Regularised Coulomb friction of the ground (issue #10 §3): the tangential force µ N
+ * against the sliding velocity vt, scaled by ‖vt‖/v_s below the slip velocity v_s (a
+ * viscous law there, so a node held by less than µ N creeps at most at v_s F/(µ N)).
+ * Writes ft[0..1], returns its power (<= 0). */
+static double ground_friction(const tsg_ground_def *gr, double fn, const double *v, double *ft) {
+  double vt = sqrt(v[0] * v[0] + v[1] * v[1]);
+  double c = gr->friction * fn / (vt > gr->slip_velocity ? vt : gr->slip_velocity);
+  ft[0] = -c * v[0];
+  ft[1] = -c * v[1];
+  return -c * vt * vt;
+}
+
 void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n, const double *nd,
                        double *f, tsgi_power *pw) {
   if (!l0) l0 = m->s_l0;
@@ -55,8 +67,11 @@ void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n, co
       double fz = spring - gr->damping * zd;
       if (gr->clamp && fz < 0) fz = 0; /* the ground pushes, never pulls */
       p_ground += (fz - spring) * zd;
+      double ft[3] = {0, 0, fz};
+      if (gr->friction > 0 && fz > 0) p_ground += ground_friction(gr, fz, nd + 3 * e, ft);
       for (int p = s0; p < s1; p++)
-        f[3 * m->fnode_ends[p] + 2] += fz / (double)(s1 - s0);
+        for (int k = 0; k < 3; k++)
+          f[3 * m->fnode_ends[p] + k] += ft[k] / (double)(s1 - s0);
     }
   }
   if (pw) {

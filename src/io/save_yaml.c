@@ -134,6 +134,10 @@ static void write_fluid(FILE *f, const tsg_fluid_def *fl) {
   else if (fl->flow == TSG_FLOW_WAVE)
     fprintf(f, ", flow: wave, wave: {height: %s, period: %s, surface: %s}", num(a, fl->wave_height),
             num(b, fl->wave_period), num(c, fl->wave_depth_z0));
+  static const char *const amodel[] = {"crossflow", "kirchhoff", "morison", "paper"};
+  unsigned am = (unsigned)fl->added_mass_model;
+  fprintf(f, ", added_mass_model: %s", amodel[am <= TSG_ADDED_MASS_PAPER ? am : 0]);
+  if (fl->has_surface) fprintf(f, ", surface: %s", num(a, fl->surface));
   fputs("}\n", f);
 }
 
@@ -197,10 +201,15 @@ tsg_status tsgi_model_write_yaml(const tsg_model *m, const tsgi_yaml_meta *meta,
   fputs("gravity: ", f);
   put_vec3(f, m->gravity);
   fputc('\n', f);
-  if (m->ground.enabled)
-    fprintf(f, "ground: {height: %s, stiffness: %s, damping: %s, clamp: %s}\n",
+  if (m->ground.enabled) {
+    fprintf(f, "ground: {height: %s, stiffness: %s, damping: %s, clamp: %s",
             num(a, m->ground.height), num(b, m->ground.stiffness), num(c, m->ground.damping),
             m->ground.clamp ? "true" : "false");
+    if (m->ground.friction != 0)
+      fprintf(f, ", friction: %s, slip_velocity: %s", num(a, m->ground.friction),
+              num(b, m->ground.slip_velocity));
+    fputs("}\n", f);
+  }
   if (m->fluid.enabled) write_fluid(f, &m->fluid);
   if (m->n_loads) fputs("loads:\n", f);
   for (int i = 0; i < m->n_loads; i++) {

@@ -117,6 +117,7 @@ typedef struct {
   tsg_status st;
   char *err;
   size_t err_size;
+  int paper; /* a model of the paper's study: added_mass_model paper (H4, issue #10) */
 } builder;
 
 #if defined(__GNUC__)
@@ -248,6 +249,7 @@ static tsg_status finish(builder *b, tsg_model **out) {
     f.enabled = 1;
     memcpy(f.velocity, c->flow_velocity, sizeof f.velocity);
     f.buoyancy = c->buoyancy;
+    if (b->paper) f.added_mass_model = TSG_ADDED_MASS_PAPER; /* issue #10 §1 (H4) */
     check_api(b, tsg_model_set_fluid(b->m, &f));
   }
   if (!b->st) check_api(b, tsg_model_set_sim_options(b->m, &c->sim));
@@ -356,6 +358,7 @@ tsg_status tsgi_gen_prism(const tsgi_prism_params *pp, tsg_model **out, char *er
     if (!(g.gb >= 0 && g.gt >= 0 && g.gv >= 0))
       fail(&b, TSG_ERR_ARG, "string force densities must be >= 0 N/m");
     int first = add_prism(&b, &g);
+    b.paper = 1; /* the paper's prism keeps the paper's added-mass law */
     if (pp->fix_bottom)
       for (int i = 0; i < p; i++)
         fix(&b, first + i);

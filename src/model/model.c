@@ -78,6 +78,8 @@ tsg_ground_def tsg_default_ground(void) {
   g.stiffness = 3000.0;
   g.damping = 3.0;
   g.clamp = 1;
+  g.friction = 0.0;
+  g.slip_velocity = 1e-3;
   return g;
 }
 
@@ -95,6 +97,9 @@ tsg_fluid_def tsg_default_fluid(void) {
   f.flow = TSG_FLOW_UNIFORM;
   f.shear_height = 1.0;
   f.wave_period = 1.0;
+  f.added_mass_model = TSG_ADDED_MASS_CROSSFLOW;
+  f.has_surface = 0;
+  f.surface = 0.0;
   return f;
 }
 
@@ -545,6 +550,12 @@ static tsg_status validate_items(tsg_model *m) {
     if (!isfinite(g->damping) || g->damping < 0)
       return tsgi_model_fail(m, TSG_ITEM_GROUND, 0, "damping",
                              "ground: damping must be >= 0 N*s/m, got %g", g->damping);
+    if (!isfinite(g->friction) || g->friction < 0)
+      return tsgi_model_fail(m, TSG_ITEM_GROUND, 0, "friction",
+                             "ground: friction must be >= 0, got %g", g->friction);
+    if (!isfinite(g->slip_velocity) || g->slip_velocity <= 0)
+      return tsgi_model_fail(m, TSG_ITEM_GROUND, 0, "slip_velocity",
+                             "ground: slip_velocity must be > 0 m/s, got %g", g->slip_velocity);
   }
   if (m->fluid.enabled) {
     const tsg_fluid_def *f = &m->fluid;
@@ -565,6 +576,13 @@ static tsg_status validate_items(tsg_model *m) {
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "coupling", "fluid: coupling is not finite");
     if (!finite3(f->velocity))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "velocity", "fluid: velocity is not finite");
+    if ((unsigned)f->added_mass_model > TSG_ADDED_MASS_PAPER)
+      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "added_mass_model",
+                             "fluid: added_mass_model must be crossflow, kirchhoff, morison or "
+                             "paper, got %d",
+                             (int)f->added_mass_model);
+    if (f->has_surface && !isfinite(f->surface))
+      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface", "fluid: surface is not finite");
     if (f->flow == TSG_FLOW_SHEAR &&
         !(f->shear_height > 0 && isfinite(f->shear_height) && isfinite(f->shear_z0)))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "shear",

@@ -63,7 +63,8 @@ static void test_drag_and_taylor(void) {
 static void test_coupling_and_torque(void) {
   tsg_fluid_def f = tsg_default_fluid();
   f.enabled = 1;
-  f.viscosity = 0; /* no Taylor friction */
+  f.added_mass_model = TSG_ADDED_MASS_PAPER; /* the paper's coupling coefficient */
+  f.viscosity = 0;                           /* no Taylor friction */
   const double L = 1.2, d = 0.04, g[3] = {0, 0, 0};
   const double mA = f.density * PI * 0.25 * d * d * L;
   bar_state s;

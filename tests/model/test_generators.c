@@ -590,6 +590,7 @@ static tsg_model *feature_model(void) {
   f.velocity[0] = 0.3, f.velocity[1] = -0.1;
   f.c_tangential = 0.9, f.c_pressure = 1.1, f.c_added_mass = 0.95, f.c_coupling = -2;
   f.buoyancy = 1, f.flow = TSG_FLOW_SHEAR, f.shear_z0 = -1, f.shear_height = 2;
+  f.added_mass_model = TSG_ADDED_MASS_PAPER;
   tsg_model_set_fluid(m, &f);
   tsg_sim_options o = tsg_default_sim_options();
   o.t_end = 2.5, o.output_dt = 0.005, o.method = TSG_METHOD_BDF, o.rtol = 1e-6, o.atol = 1e-9;
@@ -624,7 +625,7 @@ static void test_save_keys(void) {
         "\nground: {height: -0.5, stiffness: 2500, damping: 2.5, clamp: false}\n",
         "\nfluid: {density: 1025, viscosity: 0.00107, velocity: [0.3, -0.1, 0], "
         "coefficients: {tangential: 0.9, pressure: 1.1, added_mass: 0.95, coupling: -2}, "
-        "buoyancy: true, flow: shear, shear: {z0: -1, height: 2}}\n",
+        "buoyancy: true, flow: shear, shear: {z0: -1, height: 2}, added_mass_model: paper}\n",
         "\nloads:\n  - {node: 4, force: [0, 0, -1.5]}\n",
         "\ninitial_velocities:\n",
         "  - [1, 0, 0]\n",
@@ -764,6 +765,7 @@ static int same_model(const tsg_model *a, const tsg_model *b) {
     SAME(fluid.c_pressure);
     SAME(fluid.c_added_mass);
     SAME(fluid.c_coupling);
+    SAME(fluid.added_mass_model);
     same &= !a->fluid.buoyancy == !b->fluid.buoyancy;
     SAME(fluid.flow);
     if (a->fluid.flow == TSG_FLOW_SHEAR) {
