@@ -841,28 +841,31 @@ static int load_velocities(loader *L, const ynode *v) {
   return 0;
 }
 
-static const char *const ground_names[] = {"height", "stiffness", "damping", "clamp"};
+static const char *const ground_names[] = {"height", "stiffness", "damping",
+                                           "clamp",  "friction",  "slip_velocity"};
 
 static int load_ground(loader *L, const ynode *v) {
   L->item = "ground", L->index = 0;
   if (is_null(v)) return 0; /* ground: null = no ground */
-  const ynode *f[4];
+  const ynode *f[6];
   tsg_ground_def g = tsg_default_ground();
   g.enabled = 1;
   if (need_map(L, v, NULL, "{height, stiffness, damping, clamp} or null") ||
-      map_keys(L, v, NULL, ground_names, 4, f, NULL) ||
+      map_keys(L, v, NULL, ground_names, 6, f, NULL) ||
       (f[0] && get_num(L, f[0], "height", &g.height)) ||
       (f[1] && get_num(L, f[1], "stiffness", &g.stiffness)) ||
       (f[2] && get_num(L, f[2], "damping", &g.damping)) ||
-      (f[3] && get_bool(L, f[3], "clamp", &g.clamp)))
+      (f[3] && get_bool(L, f[3], "clamp", &g.clamp)) ||
+      (f[4] && get_num(L, f[4], "friction", &g.friction)) ||
+      (f[5] && get_num(L, f[5], "slip_velocity", &g.slip_velocity)))
     return 1;
   tsg_status st = tsg_model_set_ground(L->m, &g);
   return st ? builder_fail(L, st, v) : 0;
 }
 
-static const char *const fluid_names[] = {"density",      "viscosity", "velocity",
-                                          "coefficients", "buoyancy",  "flow",
-                                          "shear",        "wave",      "strip"};
+static const char *const fluid_names[] = {
+    "density", "viscosity", "velocity", "coefficients",     "buoyancy", "flow",
+    "shear",   "wave",      "strip",    "added_mass_model", "surface"};
 enum {
   F_DENSITY,
   F_VISCOSITY,
@@ -873,8 +876,11 @@ enum {
   F_SHEAR,
   F_WAVE,
   F_STRIP,
+  F_AMODEL,
+  F_SURFACE,
   F_COUNT
 };
+static const char *const amodel_names[] = {"crossflow", "kirchhoff", "morison", "paper"};
 static const char *const coef_names[] = {"tangential", "pressure", "added_mass", "coupling"};
 static const char *const flow_names[] = {"uniform", "shear", "wave"};
 static const char *const shear_names[] = {"z0", "height"};
@@ -885,7 +891,7 @@ static int load_fluid(loader *L, const ynode *v) {
   if (is_null(v) || text_is(v, "none")) return 0; /* vacuum */
   const ynode *f[F_COUNT], *k[F_COUNT], *c[4], *s[2], *w[3];
   tsg_fluid_def d = tsg_default_fluid();
-  int flow = TSG_FLOW_UNIFORM;
+  int flow = TSG_FLOW_UNIFORM, amodel = (int)d.added_mass_model;
   d.enabled = 1;
   if (need_map(L, v, NULL, "{density, viscosity, velocity, ...} or none") ||
       map_keys(L, v, NULL, fluid_names, F_COUNT, f, k) ||
@@ -894,9 +900,13 @@ static int load_fluid(loader *L, const ynode *v) {
       (f[F_VELOCITY] && get_vec3(L, f[F_VELOCITY], "velocity", d.velocity)) ||
       (f[F_BUOYANCY] && get_bool(L, f[F_BUOYANCY], "buoyancy", &d.buoyancy)) ||
       (f[F_STRIP] && get_bool(L, f[F_STRIP], "strip", &d.strip)) ||
-      (f[F_FLOW] && get_enum(L, f[F_FLOW], "flow", flow_names, 3, &flow)))
+      (f[F_FLOW] && get_enum(L, f[F_FLOW], "flow", flow_names, 3, &flow)) ||
+      (f[F_AMODEL] && get_enum(L, f[F_AMODEL], "added_mass_model", amodel_names, 4, &amodel)) ||
+      (f[F_SURFACE] && get_num(L, f[F_SURFACE], "surface", &d.surface)))
     return 1;
   d.flow = (tsg_flow_kind)flow;
+  d.added_mass_model = (tsg_added_mass_model)amodel;
+  d.has_surface = f[F_SURFACE] != NULL;
   if (f[F_COEF]) {
     double *dst[4] = {&d.c_tangential, &d.c_pressure, &d.c_added_mass, &d.c_coupling};
     if (need_map(L, f[F_COEF], "coefficients", "{tangential, pressure, added_mass, coupling}") ||
