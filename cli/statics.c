@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "tsgflow.h"
+#include "tsgflow_plot.h"
 
 /* ---- shared helpers ------------------------------------------------------------------ */
 
@@ -348,11 +349,192 @@ static int cmd_equilibrium(int argc, char **argv) {
   return code;
 }
 
+/* ---- modes --------------------------------------------------------------------------- */
+
+static void modes_usage(FILE *f) {
+  fprintf(
+      f,
+      "usage: tsgflow modes MODEL [--json FILE] [-o DIR] [--at-given-state] [--vacuum]\n"
+      "\n"
+      "Linearise MODEL about its static equilibrium (found first, or the nodes as given\n"
+      "with --at-given-state) and print its modes: undamped natural frequencies (Hz),\n"
+      "damping ratios (string dampers, joint friction, the linear part of the drag about\n"
+      "a current) and effective masses, in the model's fluid (added mass) and, when it\n"
+      "has one, in vacuum too. Rigid-body and mechanism modes (f = 0) are listed apart.\n"
+      "  --json FILE  {\"modes\": [{\"frequency_hz\", \"damping_ratio\", \"shape\": [[dx,dy,dz]\n"
+      "               per node], ...}], \"zero_modes\": [...], ...} (- for stdout)\n"
+      "  -o DIR       mode-shape figures DIR/mode_NN.png (each over half a period)\n"
+      "  --vacuum     ignore the model's fluid\n"
+      "exit status: 0 ok, 2 bad input, 3 no equilibrium found\n");
+}
+
+static void mode_json(FILE *f, const tsg_mode *md, int nodes) {
+  fputs("{\"frequency_hz\": ", f);
+  put_num(f, md->frequency_hz);
+  fputs(", \"damping_ratio\": ", f);
+  put_num(f, md->damping_ratio);
+  fputs(", \"damped_frequency_hz\": ", f);
+  put_num(f, md->damped_frequency_hz);
+  fputs(", \"effective_mass\": ", f);
+  put_array(f, md->effective_mass, 3);
+  fputs(", \"shape\": [", f);
+  for (int i = 0; i < nodes; i++) {
+    if (i) fputs(", ", f);
+    put_array(f, md->shape + 3 * i, 3);
+  }
+  fputs("]}", f);
+}
+
+static void mode_list_json(FILE *f, const char *key, const tsg_mode *md, int n, int nodes) {
+  fprintf(f, "\"%s\": [", key);
+  for (int k = 0; k < n; k++) {
+    fputs(k ? ",\n  " : "\n  ", f);
+    mode_json(f, md + k, nodes);
+  }
+  fputs("]", f);
+}
+
+static void modes_result_json(FILE *f, const tsg_modes_result *r) {
+  mode_list_json(f, "modes", r->modes, r->count, r->nodes);
+  fputs(",\n ", f);
+  mode_list_json(f, "zero_modes", r->zero_modes, r->zero_count, r->nodes);
+  fputs(",\n ", f);
+  mode_list_json(f, "unstable_modes", r->unstable, r->unstable_count, r->nodes);
+  fputs(",\n \"static_residual\": ", f);
+  put_num(f, r->residual);
+}
+
+static void modes_json(FILE *f, const tsg_modes_result *r, const tsg_modes_result *vac) {
+  fprintf(f, "{\"medium\": \"%s\",\n ", r->in_fluid ? "fluid" : "vacuum");
+  modes_result_json(f, r);
+  fputs(",\n \"state\": [", f);
+  for (int i = 0; i < r->nodes; i++) {
+    if (i) fputs(", ", f);
+    put_array(f, r->xyz + 3 * i, 3);
+  }
+  fputs("]", f);
+  if (vac) {
+    fputs(",\n \"vacuum\": {", f);
+    modes_result_json(f, vac);
+    fputs("}", f);
+  }
+  fputs("}\n", f);
+}
+
+static void modes_print(const char *path, const char *medium, int given,
+                        const tsg_modes_result *r) {
+  printf("%s: modes %s about %s (static residual %.3g N)\n", path, medium,
+         given ? "the given state" : "the static equilibrium", r->residual);
+  printf("  %d modes, %d zero (rigid-body or mechanism), %d unstable\n", r->count, r->zero_count,
+         r->unstable_count);
+  printf("    mode  frequency (Hz)  damping ratio  effective mass x, y, z (kg)\n");
+  for (int k = 0; k < r->count; k++) {
+    const tsg_mode *md = &r->modes[k];
+    printf("    %-4d  %-14.8g  %-13.4g  %.4g, %.4g, %.4g\n", k + 1, md->frequency_hz,
+           md->damping_ratio, md->effective_mass[0], md->effective_mass[1], md->effective_mass[2]);
+  }
+  for (int k = 0; k < r->unstable_count; k++)
+    printf("    unstable: growth rate %.6g 1/s\n",
+           2 * 3.14159265358979 * r->unstable[k].frequency_hz);
+}
+
+/* One figure per mode: the structure at 0, T/4 and T/2 of the mode's period. */
+static int modes_figures(const char *dir, const tsg_model *m, const tsg_modes_result *r) {
+  if (mkdir(dir, 0777) && errno != EEXIST) {
+    fprintf(stderr, "tsgflow modes: error: cannot create '%s': %s\n", dir, strerror(errno));
+    return EXIT_USAGE;
+  }
+  tsg_model_info info;
+  tsg_model_get_info(m, &info);
+  int N = r->nodes;
+  int *bn = malloc(sizeof(int) * 2 * ((size_t)info.bars + 1));
+  int *sn = malloc(sizeof(int) * 2 * ((size_t)info.strings + 1));
+  double *xyz = malloc(sizeof(double) * 9 * ((size_t)N + 1));
+  size_t plen = strlen(dir) + 32;
+  char *png = malloc(plen);
+  int code = (!bn || !sn || !xyz || !png) ? EXIT_INTERNAL : EXIT_OK;
+  double size = 0;
+  for (int i = 0; i < N && !code; i++)
+    for (int j = 0; j < N; j++) {
+      double d[3] = {r->xyz[3 * i] - r->xyz[3 * j], r->xyz[3 * i + 1] - r->xyz[3 * j + 1],
+                     r->xyz[3 * i + 2] - r->xyz[3 * j + 2]};
+      size = fmax(size, sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+    }
+  if (!code) tsg_model_get_topology(m, bn, sn);
+  for (int k = 0; k < r->count && !code; k++) {
+    const tsg_mode *md = &r->modes[k];
+    double amp = 0.1 * size, T = 1.0 / md->frequency_hz, times[3] = {0, T / 4, T / 2};
+    for (int f = 0; f < 3; f++)
+      for (int i = 0; i < 3 * N; i++)
+        xyz[(size_t)f * 3 * N + i] =
+            r->xyz[i] + amp * cos(2 * 3.14159265358979 * times[f] / T) * md->shape[i];
+    tsg_structure_views v = {N,  3, times, xyz, info.bars, bn, info.strings,
+                             sn, 0, 0,     0,   {0, 0, 0}, 0,  0};
+    char title[160], err[512];
+    snprintf(title, sizeof title, "mode %d: %.5g Hz, damping ratio %.2g, amplitude %.2g m", k + 1,
+             md->frequency_hz, md->damping_ratio, amp);
+    snprintf(png, plen, "%s/mode_%02d.png", dir, k + 1);
+    if (tsg_plot_structure_3d(png, title, &v, err, sizeof err)) {
+      fprintf(stderr, "tsgflow modes: error: %s\n", err);
+      code = EXIT_USAGE;
+    }
+  }
+  free(bn);
+  free(sn);
+  free(xyz);
+  free(png);
+  return code;
+}
+
+static int cmd_modes(int argc, char **argv) {
+  statics_args a;
+  int code = parse_args(argc, argv, "modes", modes_usage, &a);
+  if (code >= 0) return code;
+  if (a.json && (code = check_output("modes", a.model, a.json))) return code;
+  tsg_model *m = load(a.model, &code);
+  if (!m) return code;
+  tsg_modes_options o = tsg_default_modes_options();
+  o.at_given_state = a.flag;
+  o.vacuum = a.flag2;
+  tsg_modes_result r, vac;
+  memset(&vac, 0, sizeof vac);
+  char err[1024];
+  tsg_status st = tsg_modes(m, &o, &r, err, sizeof err);
+  int both = !st && r.in_fluid;
+  if (both) {
+    o.vacuum = 1;
+    st = tsg_modes(m, &o, &vac, err, sizeof err);
+    if (st) tsg_modes_result_free(&r);
+  }
+  if (st) {
+    fprintf(stderr, "%s: error: %s\n", a.model, err);
+    tsg_model_destroy(&m);
+    return cli_exit_for(st);
+  }
+  modes_print(a.model, r.in_fluid ? "in the fluid" : "in vacuum", a.flag, &r);
+  if (both) modes_print(a.model, "in vacuum", a.flag, &vac);
+  if (a.json) {
+    FILE *f = open_json("modes", a.json);
+    if (f) {
+      modes_json(f, &r, both ? &vac : NULL);
+      code = close_json("modes", a.json, f);
+    } else {
+      code = EXIT_USAGE;
+    }
+  }
+  if (!code && a.out) code = modes_figures(a.out, m, &r);
+  tsg_modes_result_free(&r);
+  tsg_modes_result_free(&vac);
+  tsg_model_destroy(&m);
+  return code;
+}
+
 /* ---- dispatch ------------------------------------------------------------------------ */
 
 int cmd_statics(int argc, char **argv) {
   if (!strcmp(argv[0], "prestress")) return cmd_prestress(argc, argv);
   if (!strcmp(argv[0], "equilibrium")) return cmd_equilibrium(argc, argv);
+  if (!strcmp(argv[0], "modes")) return cmd_modes(argc, argv);
   fprintf(stderr, "tsgflow: unknown statics command '%s'\n", argv[0]);
   return EXIT_USAGE;
 }
