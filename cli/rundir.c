@@ -277,8 +277,7 @@ static int refuse_dirs(const cli_rundir *d) {
     char *path = cli_rundir_path(d, fixed_outputs[i]);
     struct stat sb;
     int dir = path && lstat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
-    if (dir)
-      fprintf(stderr, "%s: error: cannot write: %s\n", cli_escaped(path), strerror(EISDIR));
+    if (dir) fprintf(stderr, "%s: error: cannot write: %s\n", cli_escaped(path), strerror(EISDIR));
     free(path);
     if (dir) return EXIT_USAGE;
   }
