@@ -21,6 +21,7 @@ static void usage(FILE *f) {
              "  prestress MODEL [--json F]  self-stress states, mechanisms, feasible prestress\n"
              "  equilibrium MODEL [-o OUT]  static equilibrium (Newton); writes the model there\n"
              "  modes MODEL [--json F]      frequencies, damping, shapes about the equilibrium\n"
+             "  formfind MODEL [-o OUT]     geometry from force densities (force density method)\n"
              "\n"
              "  tsgflow COMMAND --help      options of a command\n"
              "  tsgflow --version           version\n"
@@ -71,7 +72,8 @@ int main(int argc, char **argv) {
               {"plot", cmd_plot},
               {"prestress", cmd_statics}, /* statics: cli/statics.c */
               {"equilibrium", cmd_statics},
-              {"modes", cmd_statics}};
+              {"modes", cmd_statics},
+              {"formfind", cmd_statics}};
   for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
     if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
   fprintf(stderr, "tsgflow: unknown command '%s' (try tsgflow --help)\n", cmd);

@@ -529,12 +529,141 @@ static int cmd_modes(int argc, char **argv) {
   return code;
 }
 
+/* ---- formfind ------------------------------------------------------------------------ */
+
+static void formfind_usage(FILE *f) {
+  fprintf(f,
+          "usage: tsgflow formfind MODEL [-o OUT.yaml] [--force-densities FILE]\n"
+          "                        [--bar-force-density Q]\n"
+          "\n"
+          "The geometry in equilibrium with given force densities by the force density\n"
+          "method; the rank deficiency of the force-density matrix is treated by its\n"
+          "eigen-decomposition: of all the geometries in equilibrium (for a free tensegrity,\n"
+          "the affine images of one), the one closest to MODEL's is written, supported\n"
+          "coordinates kept, strings as force densities (rest lengths follow from them).\n"
+          "Force densities: the strings' own (as MODEL gives them) and one bar force\n"
+          "density found as the super-stability threshold, unless\n"
+          "  --force-densities FILE  a JSON file with \"force_densities\": [strings..., bars...]\n"
+          "                          (the output of tsgflow prestress --json), or numbers\n"
+          "  --bar-force-density Q   every bar at -Q N/m (compression Q > 0)\n"
+          "exit status: 0 ok, 2 bad input, 3 no 3-D geometry for these force densities\n");
+}
+
+/* Numbers of FILE: after "force_densities" and its '[' if the key is there, else all. */
+static double *read_densities(const char *path, int want, char *msg, size_t n) {
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    snprintf(msg, n, "%s: error: cannot read: %s", path, strerror(errno));
+    return NULL;
+  }
+  size_t cap = 1 << 16, len = 0;
+  char *buf = malloc(cap + 1);
+  while (buf && (len += fread(buf + len, 1, cap - len, f)) == cap) {
+    char *nb = realloc(buf, 2 * cap + 1);
+    if (!nb) break;
+    buf = nb, cap *= 2;
+  }
+  fclose(f);
+  double *q = malloc(sizeof(double) * ((size_t)want + 1));
+  if (!buf || !q) {
+    free(buf);
+    free(q);
+    snprintf(msg, n, "%s: error: out of memory", path);
+    return NULL;
+  }
+  buf[len] = 0;
+  char *p = strstr(buf, "\"force_densities\""), *end = NULL;
+  if (p) p = strchr(p, '[');
+  p = p ? p + 1 : buf;
+  int k = 0;
+  for (; k < want; k++) {
+    while (*p && strchr(" \t\r\n,", *p))
+      p++;
+    double v = strtod(p, &end);
+    if (end == p || !isfinite(v)) break;
+    q[k] = v, p = end;
+  }
+  while (*p && strchr(" \t\r\n,", *p))
+    p++;
+  int more = 0;
+  if (*p && *p != ']') {
+    strtod(p, &end);
+    more = end != p;
+  }
+  free(buf);
+  if (k < want || more) {
+    snprintf(msg, n, "%s: error: expected %d finite force densities (strings then bars), %s", path,
+             want, k < want ? "found fewer" : "found more");
+    free(q);
+    return NULL;
+  }
+  return q;
+}
+
+static int cmd_formfind(int argc, char **argv) {
+  statics_args a;
+  int code = parse_args(argc, argv, "formfind", formfind_usage, &a);
+  if (code >= 0) return code;
+  char *out = a.out ? NULL : default_output(a.model, "form");
+  const char *path = a.out ? a.out : out;
+  if (!path) return EXIT_INTERNAL;
+  if ((code = check_output("formfind", a.model, path)) ||
+      (a.dir && (code = check_output("formfind", path, a.dir)))) {
+    free(out);
+    return code;
+  }
+  tsg_model *m = load(a.model, &code);
+  if (!m) {
+    free(out);
+    return code;
+  }
+  tsg_model_info info;
+  tsg_model_get_info(m, &info);
+  tsg_formfind_options o = tsg_default_formfind_options();
+  o.bar_force_density = -a.number;
+  char err[1024];
+  double *q = a.dir ? read_densities(a.dir, info.strings + info.bars, err, sizeof err) : NULL;
+  tsg_formfind_result r;
+  memset(&r, 0, sizeof r);
+  tsg_status st = TSG_OK;
+  if (a.dir && !q) {
+    fprintf(stderr, "%s\n", err);
+    code = EXIT_USAGE;
+  } else {
+    o.force_densities = q;
+    st = tsg_formfind(m, &o, &r, err, sizeof err);
+    if (st) {
+      fprintf(stderr, "%s: error: %s\n", a.model, err);
+      code = cli_exit_for(st);
+    }
+  }
+  if (!code) {
+    printf("%s: form found by the force density method\n", a.model);
+    printf("  null space      %d (over the three axes)\n", r.nullity);
+    printf("  residual        %.3g N\n", r.residual);
+    if (info.bars) printf("  bar 1 density   %.9g N/m\n", r.force_densities[info.strings]);
+    st = tsg_model_save_form(m, r.xyz, r.force_densities, path, err, sizeof err);
+    if (st) {
+      fprintf(stderr, "tsgflow formfind: error: %s\n", err);
+      code = cli_exit_for(st);
+    } else {
+      printf("  written         %s (check it with tsgflow prestress)\n", path);
+    }
+  }
+  tsg_formfind_result_free(&r);
+  free(q);
+  tsg_model_destroy(&m);
+  free(out);
+  return code;
+}
+
 /* ---- dispatch ------------------------------------------------------------------------ */
 
 int cmd_statics(int argc, char **argv) {
   if (!strcmp(argv[0], "prestress")) return cmd_prestress(argc, argv);
   if (!strcmp(argv[0], "equilibrium")) return cmd_equilibrium(argc, argv);
   if (!strcmp(argv[0], "modes")) return cmd_modes(argc, argv);
+  if (!strcmp(argv[0], "formfind")) return cmd_formfind(argc, argv);
   fprintf(stderr, "tsgflow: unknown statics command '%s'\n", argv[0]);
   return EXIT_USAGE;
 }
