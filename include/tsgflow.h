@@ -180,7 +180,8 @@ typedef struct {
 typedef enum {
   TSG_METHOD_DP45 = 0,       ///< Dormand-Prince 5(4), explicit (ARKODE), the paper's ode45
   TSG_METHOD_VERNER65 = 1,   ///< Verner 6(5), explicit (ARKODE)
-  TSG_METHOD_FEHLBERG78 = 2, ///< Fehlberg 7(8), explicit (ARKODE)
+  TSG_METHOD_FEHLBERG78 = 2, ///< no longer offered (its error estimate cannot be trusted:
+                             ///< docs/numerics.md); tsg_sim_create() refuses it
   TSG_METHOD_BDF = 3,        ///< variable-order BDF (CVODE), for stiff models
   TSG_METHOD_RK4 = 4,        ///< classical Runge-Kutta 4, fixed step (tsg_sim_step)
   TSG_METHOD_VERLET = 5      ///< velocity Verlet with bar-length projection, fixed step,
@@ -421,6 +422,7 @@ typedef struct {
   double max_constraint_error; ///< m, largest |P n − d| seen
   double first_ground_contact; ///< s, first time a node was below the ground; < 0 if never
   double last_step;            ///< s, last step size
+  long events; ///< non-smooth switches located and restarted at (slack/taut, contact, ...)
 } tsg_stats;
 
 /// Thread model. A simulation is used by one thread at a time: separate handles may run

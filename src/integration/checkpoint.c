@@ -77,6 +77,8 @@ static void fp_environment(const tsg_model *m, fp_list *l) {
   EMIT_D(l, "ground.stiffness", &g->stiffness, 1);
   EMIT_D(l, "ground.damping", &g->damping, 1);
   EMIT_I(l, "ground.clamp", &g->clamp, 1);
+  EMIT_D(l, "ground.friction", &g->friction, 1);
+  EMIT_D(l, "ground.slip_velocity", &g->slip_velocity, 1);
   EMIT_I(l, "fluid.enabled", &fl->enabled, 1);
   EMIT_D(l, "fluid.density", &fl->density, 1);
   EMIT_D(l, "fluid.viscosity", &fl->viscosity, 1);
@@ -94,6 +96,10 @@ static void fp_environment(const tsg_model *m, fp_list *l) {
   EMIT_D(l, "fluid.wave_height", &fl->wave_height, 1);
   EMIT_D(l, "fluid.wave_period", &fl->wave_period, 1);
   EMIT_D(l, "fluid.wave_depth_z0", &fl->wave_depth_z0, 1);
+  int amm = (int)fl->added_mass_model;
+  EMIT_I(l, "fluid.added_mass_model", &amm, 1);
+  EMIT_I(l, "fluid.has_surface", &fl->has_surface, 1);
+  EMIT_D(l, "fluid.surface", &fl->surface, 1);
 }
 
 /* Every field of the finalised model that changes the dynamics. */
@@ -111,6 +117,7 @@ static void fp_model(const tsg_model *m, fp_list *l) {
   EMIT_D(l, "strings.damping", m->s_mu, m->ns);
   EMIT_D(l, "strings.rest_length", m->s_l0, m->ns);
   EMIT_D(l, "strings.strain_limit", m->s_strain_limit, m->ns);
+  EMIT_FIELD(l, "strings.diameter", m->strings, m->n_strings, diameter);
   EMIT_FIELD(l, "constraints.plus", m->prow, m->np, plus);
   EMIT_FIELD(l, "constraints.minus", m->prow, m->np, minus);
   EMIT_FIELD(l, "constraints.value", m->prow, m->np, d);
@@ -408,7 +415,7 @@ static int parse_body(reader *r, const tsg_sim *s, ckpt *c) {
 /* The checksum line (FNV-1a 64 of every byte before it), then "end" and nothing else.
  * locate_sum() cuts the text there so that only what the checksum covers is parsed;
  * verify_sum() compares after the fields were validated (better messages first). */
-static int locate_sum(reader *r, size_t len, char **at, uint64_t *got) {
+static int locate_sum(reader *r, size_t len, uint64_t *want, uint64_t *got) {
   char *cs = NULL;
   for (char *p = strstr(r->p, "\nchecksum "); p; p = strstr(p + 1, "\nchecksum "))
     cs = p + 1;
@@ -418,13 +425,13 @@ static int locate_sum(reader *r, size_t len, char **at, uint64_t *got) {
   if (sscanf(cs, "checksum %16" SCNx64 "\n%7s%n", got, tail, &k) != 2 || strcmp(tail, "end") ||
       (size_t)(cs - r->p) + (size_t)k + 1 != len || r->p[len - 1] != '\n')
     return bad(r, "the checksum line or the end is damaged");
+  *want = fnv(FNV_OFFSET, r->p, (size_t)(cs - r->p)); /* before parsing cuts the lines */
   *cs = 0;
-  *at = cs;
   return 0;
 }
 
-static int verify_sum(reader *r, const char *at, uint64_t got) {
-  if (got == fnv(FNV_OFFSET, r->p, (size_t)(at - r->p))) return 0;
+static int verify_sum(reader *r, uint64_t want, uint64_t got) {
+  if (got == want) return 0;
   snprintf(r->msg, sizeof r->msg, "checkpoint %s: checksum mismatch: the file is damaged", r->path);
   return -1;
 }
@@ -503,12 +510,11 @@ tsg_status tsg_sim_restore(tsg_sim *s, const char *path) {
   c.l0 = malloc(sizeof(double) * ((size_t)s->m->ns + 1));
   c.y = malloc(sizeof(double) * (size_t)s->ny);
   int rc = !c.l0 || !c.y ? (snprintf(r.msg, sizeof r.msg, "out of memory"), -2) : 0;
-  char *sum_at = NULL;
-  uint64_t sum = 0;
-  if (!rc) rc = locate_sum(&r, len, &sum_at, &sum);
+  uint64_t want = 0, sum = 0;
+  if (!rc) rc = locate_sum(&r, len, &want, &sum);
   if (!rc) rc = parse_body(&r, s, &c);
   if (!rc && *r.cur) rc = bad(&r, "unexpected text before the checksum");
-  if (!rc) rc = verify_sum(&r, sum_at, sum);
+  if (!rc) rc = verify_sum(&r, want, sum);
   if (!rc) {
     tsgi_expand(s->m, c.y, s->n, 0);
     int w;

@@ -35,7 +35,8 @@ tsg_status tsgi_dense_alloc(tsg_sim *s) {
   d->k1 = malloc(sizeof(double) * ny);
   d->yold = malloc(sizeof(double) * ny);
   d->rc = malloc(sizeof(double) * ny * 5);
-  if (!d->ring || !d->k1 || !d->yold || !d->rc) return TSG_ERR_NOMEM;
+  d->ynew = malloc(sizeof(double) * ny);
+  if (!d->ring || !d->k1 || !d->yold || !d->rc || !d->ynew) return TSG_ERR_NOMEM;
   tsgi_dense_restart(s);
   return TSG_OK;
 }
@@ -46,7 +47,8 @@ void tsgi_dense_free(tsg_sim *s) {
   free(d->k1);
   free(d->yold);
   free(d->rc);
-  d->ring = d->k1 = d->yold = d->rc = NULL;
+  free(d->ynew);
+  d->ring = d->k1 = d->yold = d->rc = d->ynew = NULL;
 }
 
 void tsgi_dense_restart(tsg_sim *s) {
@@ -87,8 +89,33 @@ static int find_stages(const tsgi_dense *d, double t0, double h) {
   return -1;
 }
 
-/* The step from t_old = s->tn (before) to t_new was accepted; y(t_new) is in s->y. */
-void tsgi_dense_after_step(tsg_sim *s, double t_new) {
+/* y1 = y0 + h Σ b_i k_i with Dormand-Prince's fifth-order weights (b2 = b7 = 0). */
+static void dp_solution(size_t ny, double h, const double *y0, const double *const *k, double *y1) {
+  static const double b1 = 35.0 / 384.0, b3 = 500.0 / 1113.0, b4 = 125.0 / 192.0,
+                      b5 = -2187.0 / 6784.0, b6 = 11.0 / 84.0;
+  for (size_t c = 0; c < ny; c++)
+    y1[c] = y0[c] + h * (b1 * k[1][c] + b3 * k[3][c] + b4 * k[4][c] + b5 * k[5][c] + b6 * k[6][c]);
+}
+
+static void dp_coefficients(tsgi_dense *d, size_t ny, double h, const double *y1,
+                            const double *const *k) {
+  const double *y0 = d->yold, *k1 = k[1];
+  double *r = d->rc;
+  for (size_t c = 0; c < ny; c++) {
+    double ydiff = y1[c] - y0[c], bspl = h * k1[c] - ydiff;
+    r[c] = ydiff;
+    r[ny + c] = bspl;
+    r[2 * ny + c] = ydiff - h * k[7][c] - bspl;
+    r[3 * ny + c] = h * (dp_d1 * k1[c] + dp_d3 * k[3][c] + dp_d4 * k[4][c] + dp_d5 * k[5][c] +
+                         dp_d6 * k[6][c] + dp_d7 * k[7][c]);
+    r[4 * ny + c] = y0[c];
+  }
+}
+
+/* The step from s->tn to t_new was accepted; outputs are valid up to t_valid: t_new, or
+ * a root inside the step (ARKODE returned y(t_valid) in s->y; y(t_new) is rebuilt from
+ * the stages). */
+void tsgi_dense_after_step(tsg_sim *s, double t_new, double t_valid) {
   tsgi_dense *d = &s->dense;
   if (!d->on) return;
   const size_t ny = (size_t)s->ny;
@@ -96,30 +123,27 @@ void tsgi_dense_after_step(tsg_sim *s, double t_new) {
   int j7 = find_stages(d, t0, h);
   d->valid = 0;
   if (j7 >= 0 && d->k1_t == t0) {
-    const double *k[8];
+    const double *k[8] = {NULL, d->k1};
     for (int i = 2; i <= 7; i++)
       k[i] = d->ring + ny * (size_t)((j7 - 7 + i + TSGI_RING) % TSGI_RING);
-    const double *y1 = N_VGetArrayPointer(s->y), *y0 = d->yold, *k1 = d->k1;
-    double *r = d->rc;
-    for (size_t c = 0; c < ny; c++) {
-      double ydiff = y1[c] - y0[c], bspl = h * k1[c] - ydiff;
-      r[c] = ydiff;
-      r[ny + c] = bspl;
-      r[2 * ny + c] = ydiff - h * k[7][c] - bspl;
-      r[3 * ny + c] = h * (dp_d1 * k1[c] + dp_d3 * k[3][c] + dp_d4 * k[4][c] + dp_d5 * k[5][c] +
-                           dp_d6 * k[6][c] + dp_d7 * k[7][c]);
-      r[4 * ny + c] = y0[c];
+    const double *y1 = N_VGetArrayPointer(s->y);
+    if (t_valid != t_new) {
+      dp_solution(ny, h, d->yold, k, d->ynew);
+      y1 = d->ynew;
     }
+    dp_coefficients(d, ny, h, y1, k);
     d->valid = 1;
     d->t_old = t0;
-    d->t_new = t_new;
+    d->t_new = t_valid;
+    d->h = h;
   }
-  if (j7 >= 0) { /* FSAL: stage 7 is f(t_new, y_new), the next step's first stage */
+  if (j7 >= 0 && t_valid == t_new) { /* FSAL: stage 7 is f(t_new, y_new) */
     memcpy(d->k1, d->ring + ny * (size_t)j7, sizeof(double) * ny);
     d->k1_t = t_new;
     d->need_k1 = 0;
-  } else {
-    tsgi_dense_restart(s);
+  } else { /* a restart follows (root), or the stages were missed */
+    d->need_k1 = 1;
+    d->k1_t = -INFINITY;
   }
 }
 
@@ -128,7 +152,7 @@ int tsgi_dense_eval(const tsg_sim *s, double t, double *out) {
   const tsgi_dense *d = &s->dense;
   if (!d->on || !d->valid || !(t >= d->t_old && t <= d->t_new)) return -1;
   const size_t ny = (size_t)s->ny;
-  const double h = d->t_new - d->t_old, th = (t - d->t_old) / h, th1 = 1.0 - th;
+  const double h = d->h, th = (t - d->t_old) / h, th1 = 1.0 - th;
   const double *r = d->rc;
   for (size_t c = 0; c < ny; c++)
     out[c] = r[4 * ny + c] +

@@ -123,15 +123,6 @@ int tsgi_sim_rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
   return 0;
 }
 
-/* Root function: clearance of the lowest node above the ground. */
-static int ground_root(double t, N_Vector yv, double *g, void *data) {
-  tsg_sim *s = data;
-  (void)t;
-  tsgi_expand(s->m, N_VGetArrayPointer(yv), s->n, 0);
-  g[0] = tsgi_ground_clearance(s->m, s->n);
-  return 0;
-}
-
 static int is_erk(const tsg_sim *s) {
   return s->o.method == TSG_METHOD_DP45 || s->o.method == TSG_METHOD_VERNER65 ||
          s->o.method == TSG_METHOD_FEHLBERG78;
@@ -165,10 +156,8 @@ static int erk_init(tsg_sim *s, double t0, N_Vector atol) {
   flag |= ERKStepSVtolerances(s->mem, s->o.rtol, atol);
   flag |= ERKStepSetMaxNumSteps(s->mem, s->o.max_steps);
   if (s->o.min_step > 0) flag |= ERKStepSetMinStep(s->mem, s->o.min_step);
-  if (s->root_active) {
-    int dir = -1;
-    flag |= ERKStepRootInit(s->mem, 1, ground_root);
-    flag |= ERKStepSetRootDirection(s->mem, &dir);
+  if (s->nroot > 0) {
+    flag |= ERKStepRootInit(s->mem, s->nroot, tsgi_event_roots);
     flag |= ERKStepSetNoInactiveRootWarn(s->mem);
   }
   return flag;
@@ -187,10 +176,8 @@ static int bdf_init(tsg_sim *s, double t0, N_Vector atol) {
   s->LS = s->J ? SUNLinSol_Dense(s->y, s->J, s->ctx) : NULL;
   if (!s->LS) return -1;
   flag |= CVodeSetLinearSolver(s->mem, s->LS, s->J); /* difference-quotient Jacobian */
-  if (s->root_active) {
-    int dir = -1;
-    flag |= CVodeRootInit(s->mem, 1, ground_root);
-    flag |= CVodeSetRootDirection(s->mem, &dir);
+  if (s->nroot > 0) {
+    flag |= CVodeRootInit(s->mem, s->nroot, tsgi_event_roots);
     flag |= CVodeSetNoInactiveRootWarn(s->mem);
   }
   return flag;
@@ -439,6 +426,7 @@ void tsg_sim_destroy(tsg_sim **ps) {
   if (s->yout) N_VDestroy(s->yout);
   if (s->ctx) SUNContext_Free(&s->ctx);
   tsgi_dyn_destroy(&s->dyn);
+  free(s->root_info);
   double *arrays[] = {s->n,  s->nd,      s->ndd,    s->n_out, s->nd_out,
                       s->l0, s->l0_ctrl, s->l0_out, s->fxyz,  s->fvel};
   for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++)
@@ -530,6 +518,16 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
     free(s);
     return TSG_ERR_ARG;
   }
+  if (s->o.method == TSG_METHOD_FEHLBERG78) {
+    if (err && err_size)
+      snprintf(err, err_size,
+               "method fehlberg78 is no longer offered: its error estimate cannot be trusted "
+               "(on a tensegrity thrown onto the ground it stopped at the step floor at rtol "
+               "1e-8 and 1e-10 and was 2e-5 m off at 1e-12, where dp45 is 3e-11 m off; "
+               "docs/numerics.md); use dp45 or verner65");
+    free(s);
+    return TSG_ERR_ARG;
+  }
   tsg_status st = check_bdf_size(s);
   if (!st) st = alloc_arrays(s);
   if (!st) st = create_dynamics(s);
@@ -543,8 +541,13 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   if (!st) st = tsgi_dense_alloc(s);
   if (!st) st = initial_state(s);
   if (!st) {
-    s->root_active = m->ground.enabled && tsgi_ground_clearance(m, s->n) > 0;
-    if (m->ground.enabled && !s->root_active) s->first_contact = 0.0;
+    s->nroot = tsgi_event_count(m);
+    s->root_info = calloc((size_t)s->nroot + 1, sizeof(int));
+    if (!s->root_info) st = TSG_ERR_NOMEM;
+    s->root_active = s->nroot > 0;
+    if (m->ground.enabled && !(tsgi_ground_clearance(m, s->n) > 0)) s->first_contact = 0.0;
+  }
+  if (!st) {
     st = integrator_init(s, 0.0);
   }
   if (!st) tsgi_sim_set_output(s, 0.0);
@@ -594,14 +597,19 @@ static tsg_status step_failed(tsg_sim *s, int flag, double tret) {
   return s->failed_status;
 }
 
-/* A root was returned: record the first ground contact and stop looking for more. */
+/* A root was returned: which switches, and the first ground contact. */
 static void on_root(tsg_sim *s, double tret) {
-  if (s->first_contact < 0) s->first_contact = tret;
   if (is_erk(s))
-    ERKStepRootInit(s->mem, 0, NULL);
+    ERKStepGetRootInfo(s->mem, s->root_info);
   else
-    CVodeRootInit(s->mem, 0, NULL);
-  s->root_active = 0;
+    CVodeGetRootInfo(s->mem, s->root_info);
+  tsgi_event_record(s, tret, s->root_info);
+}
+
+static tsg_status restart_failed(tsg_sim *s, double t) {
+  tsgi_sim_fail(s, "at t = %.9g s: integrator restart failed: %s", t, s->solver_msg);
+  s->failed_status = TSG_ERR_SOLVER;
+  return s->failed_status;
 }
 
 /* Adaptive steps until the integrator has reached t. */
@@ -624,10 +632,9 @@ static tsg_status adaptive_steps(tsg_sim *s, double t) {
     int root = flag == ARK_ROOT_RETURN || flag == CV_ROOT_RETURN;
     if (root) on_root(s, tret);
     if (is_erk(s)) {
-      if (root)
-        tsgi_dense_restart(s); /* the step went on past the root: GetDky covers it */
-      else
-        tsgi_dense_after_step(s, tret);
+      double tcur = tret; /* the step went on past a root: its end */
+      if (root) ERKStepGetCurrentTime(s->mem, &tcur);
+      tsgi_dense_after_step(s, tcur, root ? tret : tcur);
     }
     tsg_status st = tsgi_sim_check_step(s, tret);
     if (st) {
@@ -635,15 +642,15 @@ static tsg_status adaptive_steps(tsg_sim *s, double t) {
       return st;
     }
     s->tn = tret;
-    if (s->o.project && !root) {
+    if (root) {
+      /* restart at the switch: no step straddles it; outputs up to it come first */
+      if (tret < t && integrator_reset(s, tret)) return restart_failed(s, tret);
+      if (tret >= t) s->restart_pending = 1;
+    } else if (s->o.project) {
       /* only steps end on the integrator's own history; a projection restarts it */
       if (tret < t) {
         tsgi_sim_project(s);
-        if (integrator_reset(s, tret)) {
-          tsgi_sim_fail(s, "at t = %.9g s: integrator restart after projection failed", tret);
-          s->failed_status = TSG_ERR_SOLVER;
-          return s->failed_status;
-        }
+        if (integrator_reset(s, tret)) return restart_failed(s, tret);
       } else {
         s->project_pending = 1;
       }
@@ -696,10 +703,10 @@ static tsg_status advance_to(tsg_sim *s, double t) {
       return s->failed_status;
     }
   tsgi_sim_set_output(s, t);
-  if (s->project_pending) {
-    tsgi_sim_project(s);
-    if (integrator_reset(s, s->tn)) return TSG_ERR_SOLVER;
-    s->project_pending = 0;
+  if (s->project_pending) tsgi_sim_project(s);
+  if (s->project_pending || s->restart_pending) {
+    s->project_pending = s->restart_pending = 0;
+    if (integrator_reset(s, s->tn)) return restart_failed(s, s->tn);
   }
   return TSG_OK;
 }
@@ -825,6 +832,7 @@ tsg_status tsg_sim_get_stats(const tsg_sim *s, tsg_stats *st) {
   st->max_bar_length_error = s->max_bar_err;
   st->max_constraint_error = s->max_con_err;
   st->first_ground_contact = s->first_contact;
+  st->events = s->events;
   return TSG_OK;
 }
 

@@ -24,9 +24,10 @@ typedef struct {
   long calls;               /* evaluations seen */
   double *k1, k1_t;         /* f at the start of the current step, and its time */
   int need_k1;              /* after a (re)start: take f(tn, yn) when it is evaluated */
+  double *ynew;             /* its end, rebuilt from the stages when a root cut it */
   double *yold;             /* state at the start of the last step */
   double *rc;               /* 5 × ny interpolation coefficients of the last step */
-  double t_old, t_new;      /* interval they cover */
+  double t_old, t_new, h;   /* interval they cover */
   int valid;                /* rc covers [t_old, t_new] */
   long fallbacks;           /* outputs interpolated by the integrator's own GetDky */
 } tsgi_dense;
@@ -60,7 +61,11 @@ struct tsg_sim {
   long rhs_evals, steps, failed, steps_base, failed_base, fixed_steps;
   double last_h;
   double max_bar_err, max_con_err, first_contact;
-  int root_active;
+  int root_active;     /* events located (kept in checkpoints) */
+  int nroot;           /* root functions (events.c) */
+  int *root_info;      /* which fired at the last root return */
+  long events;         /* switches located */
+  int restart_pending; /* a root was returned beyond the output time: restart after it */
   int project_pending;
   tsg_status rhs_status;
   int bad_node;    /* node whose acceleration became non-finite */
@@ -93,10 +98,15 @@ void tsgi_dense_free(tsg_sim *s);
 void tsgi_dense_restart(tsg_sim *s);
 void tsgi_dense_capture(tsg_sim *s, double t, const double *y, const double *yd);
 void tsgi_dense_before_step(tsg_sim *s);
-void tsgi_dense_after_step(tsg_sim *s, double t_new);
+void tsgi_dense_after_step(tsg_sim *s, double t_new, double t_valid);
 int tsgi_dense_eval(const tsg_sim *s, double t, double *out);
 /// Outputs that needed the integrator's own interpolation (tests).
 long tsgi_sim_dense_fallbacks(const tsg_sim *s);
+
+/* events.c */
+int tsgi_event_count(const tsg_model *m);
+int tsgi_event_roots(double t, N_Vector yv, double *g, void *data);
+void tsgi_event_record(tsg_sim *s, double t, const int *info);
 
 /* fixed.c */
 tsg_status tsgi_fixed_alloc(tsg_sim *s);

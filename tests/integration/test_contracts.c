@@ -181,6 +181,12 @@ static void damaged_checkpoints_change_nothing(void) {
   CHECK(tsg_sim_restore(r, "contracts.ckpt") == TSG_ERR_INPUT);
   CHECK(strstr(tsg_sim_error(r), "checksum") != NULL);
   CHECK(tsg_sim_restore(r, "no-such-checkpoint") == TSG_ERR_IO);
+  /* and a good one restores (into a third simulation) */
+  tsg_sim *g = sim_of(m, NULL);
+  CHECK_OK(tsg_sim_save(s, "contracts.ckpt"));
+  CHECK_OK(tsg_sim_restore(g, "contracts.ckpt"));
+  CHECK(tsg_sim_time(g) == tsg_sim_time(s));
+  tsg_sim_destroy(&g);
   tsg_sim_get_state(r, x1, NULL);
   CHECK(memcmp(x0, x1, sizeof x0) == 0 && tsg_sim_time(r) == 0.03);
   CHECK_OK(tsg_sim_advance(r, 0.05)); /* still usable */

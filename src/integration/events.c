@@ -1,0 +1,71 @@
+/* Events: the switches where the right-hand side is not smooth, located by the
+ * integrators' root finding (ARKODE ERKStepRootInit, CVODE CVodeRootInit) so that the
+ * integrator restarts exactly there and no step straddles a kink.
+ *
+ * Root functions, in this order (docs/numerics.md §4.4):
+ *   strings, one each:              l − l0            slack ↔ taut
+ *   with a ground, per model node:  z − height        contact ↔ free
+ *     with the clamp:               kg d − cg ż       the clamp engages ↔ releases
+ *     with ground friction:         ‖vt‖ − v_s        regularised Coulomb: stick ↔ slip
+ * (d = height − z the depth; the last two are +1 away from contact, so they only change
+ * sign in contact or together with the contact switch). With a controller the rest
+ * lengths are those of its last evaluation. */
+#include <math.h>
+#include <nvector/nvector_serial.h>
+
+#include "core/vec3.h"
+#include "integration/integrate_impl.h"
+
+int tsgi_event_count(const tsg_model *m) {
+  int per_node = 0;
+  if (m->ground.enabled) per_node = 1 + (m->ground.clamp != 0) + (m->ground.friction > 0);
+  return m->ns + per_node * m->n_nodes;
+}
+
+static void node_roots(const tsg_model *m, const double *n, const double *nd, double *g) {
+  const tsg_ground_def *gr = &m->ground;
+  const int nn = m->n_nodes;
+  double *contact = g, *clamp = g + nn, *slip = g + nn + (gr->clamp ? nn : 0);
+  for (int f = 0; f < nn; f++) {
+    int e = m->fnode_ends[m->fnode_start[f]];
+    double z = n[3 * e + 2] - gr->height, zd = nd[3 * e + 2];
+    contact[f] = z;
+    double fz = -gr->stiffness * z - gr->damping * zd;
+    if (gr->clamp) clamp[f] = z < 0 ? fz : 1.0;
+    if (gr->friction > 0) {
+      const double *v = nd + 3 * e;
+      int sliding_in_contact = z < 0 && (!gr->clamp || fz > 0);
+      slip[f] = sliding_in_contact ? sqrt(v[0] * v[0] + v[1] * v[1]) - gr->slip_velocity : 1.0;
+    }
+  }
+}
+
+int tsgi_event_roots(double t, N_Vector yv, double *g, void *data) {
+  tsg_sim *s = data;
+  const tsg_model *m = s->m;
+  const double *y = N_VGetArrayPointer(yv);
+  (void)t;
+  tsgi_expand(m, y, s->n, 0);
+  tsgi_expand(m, y + m->nr, s->nd, 1);
+  const double *l0 = s->ctrl ? s->l0_ctrl : s->l0;
+  for (int k = 0; k < m->ns; k++) {
+    double sv[3];
+    v3_sub(s->n + 3 * m->s_node[2 * k + 1], s->n + 3 * m->s_node[2 * k], sv);
+    g[k] = v3_norm(sv) - l0[k];
+  }
+  if (m->ground.enabled) node_roots(m, s->n, s->nd, g + m->ns);
+  return 0;
+}
+
+/* After a root: record the first ground contact (a contact root crossed downwards) and
+ * count the events. @p info holds the integrator's GetRootInfo (+1/−1/0 per root). */
+void tsgi_event_record(tsg_sim *s, double t, const int *info) {
+  const tsg_model *m = s->m;
+  s->events++;
+  if (!m->ground.enabled || s->first_contact >= 0) return;
+  for (int f = 0; f < m->n_nodes; f++)
+    if (info[m->ns + f] < 0) {
+      s->first_contact = t;
+      return;
+    }
+}
