@@ -22,6 +22,14 @@ typedef struct {
   long steps, rhs;
 } result;
 
+static const char *method_name(tsg_method m) {
+  return m == TSG_METHOD_DP45       ? "dp45"
+         : m == TSG_METHOD_VERNER65 ? "verner65"
+         : m == TSG_METHOD_BDF      ? "bdf"
+         : m == TSG_METHOD_RK4      ? "rk4"
+                                    : "verlet";
+}
+
 static int run(const tsg_model *m, tsg_method method, double rtol, double h, double t_end,
                result *r) {
   tsg_sim_options o;
@@ -92,12 +100,11 @@ static int study(const char *path, double t_end) {
   for (int f = 0; f < 2; f++)
     for (int k = 0; k < 4; k++) {
       if (run(m, fixed[f], 1e-8, hs[k], t_end, &r)) {
-        printf("%-8s %10.1e  failed\n", tsg_method_name(fixed[f]), hs[k]);
+        printf("%-8s %10.1e  failed\n", method_name(fixed[f]), hs[k]);
         continue;
       }
-      printf("%-8s %10.1e %8ld %10ld %12.3e %12.3e %12.3f\n", tsg_method_name(fixed[f]), hs[k],
-             r.steps, r.rhs, max_diff(r.xyz, ref.xyz), r.energy_drift,
-             1e6 * r.cpu / (double)r.steps);
+      printf("%-8s %10.1e %8ld %10ld %12.3e %12.3e %12.3f\n", method_name(fixed[f]), hs[k], r.steps,
+             r.rhs, max_diff(r.xyz, ref.xyz), r.energy_drift, 1e6 * r.cpu / (double)r.steps);
     }
   tsg_model_destroy(&m);
   return 0;

@@ -260,6 +260,7 @@ static void set_state_refuses_stretching_velocities(void) {
 static void rest_lengths_cost_no_allocation(void) {
   tsg_model *m = load(PRISM);
   const tsg_method methods[] = {TSG_METHOD_DP45, TSG_METHOD_BDF, TSG_METHOD_RK4, TSG_METHOD_VERLET};
+  const char *names[] = {"allocations for 20 changes: dp45", "... bdf", "... rk4", "... verlet"};
   for (size_t k = 0; k < sizeof methods / sizeof methods[0]; k++) {
     tsg_sim_options o;
     tsg_model_sim_options(m, &o);
@@ -277,7 +278,7 @@ static void rest_lengths_cost_no_allocation(void) {
     }
     long used = n_allocs - before;
     if (COUNT_ALLOCS) {
-      MEASURE(tsg_method_name(methods[k]), used);
+      MEASURE(names[k], used);
       CHECK(used == 0);
     }
     double got[9];

@@ -29,6 +29,14 @@ static tsg_model *thrown_icosahedron(void) {
 }
 
 /* Positions at T_END (NULL on failure); throw: down and sideways, with a spin. */
+static const char *method_name(tsg_method m) {
+  return m == TSG_METHOD_DP45       ? "dp45"
+         : m == TSG_METHOD_VERNER65 ? "verner65"
+         : m == TSG_METHOD_BDF      ? "bdf"
+         : m == TSG_METHOD_RK4      ? "rk4"
+                                    : "verlet";
+}
+
 static int run(const tsg_model *m, tsg_method method, double rtol, double *xyz, tsg_stats *st) {
   tsg_sim_options o;
   tsg_model_sim_options(m, &o);
@@ -57,7 +65,7 @@ static int run(const tsg_model *m, tsg_method method, double rtol, double *xyz, 
   int rc = tsg_sim_set_state(s, x, v);
   for (int k = 1; k <= 60 && !rc; k++)
     rc = tsg_sim_advance(s, T_END * k / 60);
-  if (rc) fprintf(stderr, "%s rtol %g: %s\n", tsg_method_name(method), rtol, tsg_sim_error(s));
+  if (rc) fprintf(stderr, "%s rtol %g: %s\n", method_name(method), rtol, tsg_sim_error(s));
   tsg_sim_get_state(s, xyz, NULL);
   tsg_sim_get_stats(s, st);
   tsg_sim_destroy(&s);
@@ -93,7 +101,7 @@ static void every_method_every_tolerance(void) {
       err[j] = max_diff(x, ref);
       char name[96];
       snprintf(name, sizeof name, "%s rtol %g: error (m), steps %ld, events %ld",
-               tsg_method_name(methods[i]), rtols[j], st.steps, st.events);
+               method_name(methods[i]), rtols[j], st.steps, st.events);
       MEASURE(name, err[j]);
     }
     /* the error falls with the tolerance (two decades of rtol: at least one of error) */
