@@ -124,6 +124,9 @@ int cmd_check(int argc, char **argv) {
     printf("  equilibrium  residual %.3g N (largest at bar %d), max acceleration %.3g m/s^2"
            " at rest\n",
            fmax_, worst + 1, amax);
+    if (fmax_ > 1e-6 * fmax(1.0, tmax)) /* statics hint (H7): far from equilibrium */
+      printf("  the model is not in equilibrium (residual %.3g N): try `tsgflow equilibrium`\n",
+             fmax_);
   }
   free(zero);
   free(acc);
