@@ -1,5 +1,15 @@
-cmake_minimum_required(VERSION 3.16)
-project(tsgflow VERSION 0.1.0 LANGUAGES C)
+cmake_minimum_required(VERSION 3.19)
+# The version is defined once, in include/tsgflow.h (TSG_VERSION_MAJOR/MINOR/PATCH).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/tsgflow.h TSG_VERSION_LINES
+     REGEX "^#define TSG_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX MATCH "TSG_VERSION_${part} ([0-9]+)" _ "${TSG_VERSION_LINES}")
+  set(TSG_VERSION_${part} "${CMAKE_MATCH_1}")
+  if(NOT TSG_VERSION_${part} MATCHES "^[0-9]+$")
+    message(FATAL_ERROR "include/tsgflow.h: no TSG_VERSION_${part}")
+  endif()
+endforeach()
+project(tsgflow VERSION ${TSG_VERSION_MAJOR}.${TSG_VERSION_MINOR}.${TSG_VERSION_PATCH} LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -66,7 +76,7 @@ endfunction()
 
 tsg_library(tsgflow_static STATIC)
 tsg_library(tsgflow_shared SHARED)
-set_target_properties(tsgflow_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(tsgflow_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_compile_definitions(tsgflow_shared PRIVATE TSG_BUILD_SHARED)
 add_library(tsgflow::tsgflow ALIAS tsgflow_shared)
 
@@ -81,25 +91,8 @@ target_compile_options(tsgflow PRIVATE ${TSG_WARN})
 target_compile_definitions(tsgflow PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(tsgflow PRIVATE tsgflow_plot_static tsgflow_static ${TSG_PRIVATE_LIBS})
 
-# ---- install ----
-install(TARGETS tsgflow_static tsgflow_shared EXPORT tsgflowTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS tsgflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES include/tsgflow.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT tsgflowTargets NAMESPACE tsgflow:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsgflow)
-include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/tsgflowConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsgflow)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tsgflowConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tsgflow)
-# a relocatable pkg-config file: the prefix relative to where the .pc file is installed
-file(RELATIVE_PATH TSG_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
-configure_file(cmake/tsgflow.pc.in ${CMAKE_CURRENT_BINARY_DIR}/tsgflow.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tsgflow.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# ---- install and package files (written after every dependency block below) ----
+include(cmake/package.cmake)
 
 if(TSG_BUILD_TESTS)
   enable_testing()

@@ -84,25 +84,25 @@ static inline tsg_model *bench_model(const char *kind, int bars, int water) {
   tsg_status st = TSG_ERR_ARG;
   if (bars < 3) bars = 3;
   if (!strcmp(kind, "tower1") || !strcmp(kind, "tower2")) {
-    tsgi_tower_params p = tsgi_default_tower();
-    p.c.water = water;
+    tsg_tower_def p = tsg_default_tower();
+    p.common.water = water;
     p.stages = bars / 3;
     p.klass = kind[5] == '1' ? 1 : 2;
     p.fix_bottom = p.klass == 2;
-    st = tsgi_gen_tower(&p, &m, err, sizeof err);
+    st = tsg_generate_tower(&p, &m, err, sizeof err);
   } else if (!strcmp(kind, "grid")) {
-    tsgi_grid_params p = tsgi_default_grid();
-    p.c.water = water;
+    tsg_grid_def p = tsg_default_grid();
+    p.common.water = water;
     int prisms = bars / 3;
     p.nx = bench_divisor(prisms);
     p.ny = prisms / p.nx;
     p.fix_bottom = 1;
-    st = tsgi_gen_grid(&p, &m, err, sizeof err);
+    st = tsg_generate_grid(&p, &m, err, sizeof err);
   } else if (!strcmp(kind, "prism")) {
-    tsgi_prism_params p = tsgi_default_prism();
-    p.c.water = water;
+    tsg_prism_def p = tsg_default_prism();
+    p.common.water = water;
     p.fix_bottom = 1;
-    st = tsgi_gen_prism(&p, &m, err, sizeof err);
+    st = tsg_generate_prism(&p, &m, err, sizeof err);
   } else {
     snprintf(err, sizeof err, "unknown model kind '%s' (tower1, tower2, grid, prism)", kind);
   }

@@ -286,13 +286,13 @@ static double mj_trajectory(const mjModel *mm, const double *t, int nt, int lo, 
 /* ---- (1) Ex. 1 ------------------------------------------------------------------------ */
 
 static tsg_model *ex1_model(int water) {
-  tsgi_prism_params p = tsgi_default_prism();
-  p.c.water = water;
+  tsg_prism_def p = tsg_default_prism();
+  p.common.water = water;
   p.fix_bottom = 1;
   p.gamma_bottom = p.gamma_top = p.gamma_vertical = 5.0 * sqrt(3.0); /* "to induce motion" */
   tsg_model *m = NULL;
   char err[256];
-  if (tsgi_gen_prism(&p, &m, err, sizeof err) || tsg_model_finalize(m)) {
+  if (tsg_generate_prism(&p, &m, err, sizeof err) || tsg_model_finalize(m)) {
     fprintf(stderr, "mujoco_compare: %s\n", err);
     return NULL;
   }
@@ -409,15 +409,15 @@ static void towers(int quick) {
   printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int k = 0; k < nsz; k++) {
     int bars = sizes[k];
-    tsgi_tower_params p = tsgi_default_tower();
-    p.c.water = 1;
-    p.c.gravity = 9.81;
+    tsg_tower_def p = tsg_default_tower();
+    p.common.water = 1;
+    p.common.gravity = 9.81;
     p.klass = 2;
     p.fix_bottom = 1;
     p.stages = bars / 3;
     tsg_model *m = NULL;
     char err[256];
-    if (tsgi_gen_tower(&p, &m, err, sizeof err) || tsg_model_finalize(m)) {
+    if (tsg_generate_tower(&p, &m, err, sizeof err) || tsg_model_finalize(m)) {
       fprintf(stderr, "mujoco_compare: %s\n", err);
       return;
     }
@@ -464,14 +464,14 @@ static void towers(int quick) {
 /* The mapping checked where both tools model the same physics: a class-2 tower in vacuum
  * under gravity, tight settings in both (tsgflow rtol 1e-10, MuJoCo RK4 h = 1e-4 s). */
 static void tower_vacuum_check(int bars, double T) {
-  tsgi_tower_params p = tsgi_default_tower();
-  p.c.gravity = 9.81;
+  tsg_tower_def p = tsg_default_tower();
+  p.common.gravity = 9.81;
   p.klass = 2;
   p.fix_bottom = 1;
   p.stages = bars / 3;
   tsg_model *m = NULL;
   char err[256];
-  if (tsgi_gen_tower(&p, &m, err, sizeof err) || tsg_model_finalize(m)) return;
+  if (tsg_generate_tower(&p, &m, err, sizeof err) || tsg_model_finalize(m)) return;
   enum { NC = 100 };
   double t[NC];
   for (int k = 0; k < NC; k++)

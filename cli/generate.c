@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "model/generators.h"
+#include "tsgflow.h"
 
 /* ---- option table ------------------------------------------------------------------ */
 
@@ -68,8 +68,20 @@ static opt *add_int(optset *s, const char *name, int *ptr, const char *meta, int
   return o;
 }
 
+/* "dp45, verner65, ... or bdf": every name of the method table (src/core/names.c). */
+static const char *method_list(char *buf, size_t n) {
+  size_t used = 0;
+  buf[0] = 0;
+  for (int i = 0; tsg_method_name((tsg_method)i) && used < n; i++) {
+    const char *sep = i == 0 ? "" : tsg_method_name((tsg_method)(i + 1)) ? ", " : " or ";
+    int w = snprintf(buf + used, n - used, "%s%s", sep, tsg_method_name((tsg_method)i));
+    used += w > 0 ? (size_t)w : 0;
+  }
+  return buf;
+}
+
 /* Options every kind has. */
-static void common_opts(optset *s, tsgi_gen_common *c, const char **name) {
+static void common_opts(optset *s, tsg_generator_common *c, const char **name) {
   opt *o = add_pos(s, "bar-mass", &c->bar_mass, "M", "kg", "mass of each bar");
   o->section = "members";
   add_pos(s, "bar-diameter", &c->bar_diameter, "D", "m", "diameter of each bar");
@@ -94,9 +106,11 @@ static void common_opts(optset *s, tsgi_gen_common *c, const char **name) {
   o = add_pos(s, "t-end", &c->sim.t_end, "T", "s", "simulated time");
   o->section = "simulation block";
   add_pos(s, "output-dt", &c->sim.output_dt, "DT", "s", "output interval");
-  add(s, "method", O_METHOD, &c->sim.method, "M", "",
-      "integration method: dp45, verner65, fehlberg78 or bdf")
-      ->def = "dp45";
+  static char methods[256];
+  static char method_help[300];
+  snprintf(method_help, sizeof method_help, "integration method: %s",
+           method_list(methods, sizeof methods));
+  add(s, "method", O_METHOD, &c->sim.method, "M", "", method_help)->def = "dp45";
   add_pos(s, "rtol", &c->sim.rtol, "R", "", "relative tolerance");
   add_pos(s, "atol", &c->sim.atol, "A", "", "absolute tolerance");
   o = add(s, "name", O_TEXT, name, "TEXT", "", "model name written to the file");
@@ -105,11 +119,11 @@ static void common_opts(optset *s, tsgi_gen_common *c, const char **name) {
 }
 
 typedef union {
-  tsgi_prism_params prism;
-  tsgi_tower_params tower;
-  tsgi_icosahedron_params ico;
-  tsgi_selfsim_params ss;
-  tsgi_grid_params grid;
+  tsg_prism_def prism;
+  tsg_tower_def tower;
+  tsg_icosahedron_def ico;
+  tsg_selfsim_def ss;
+  tsg_grid_def grid;
 } params;
 
 typedef struct {
@@ -166,8 +180,8 @@ static void setup(int k, params *P, optset *s, const char **name) {
   opt *o;
   switch (k) {
   case 0: {
-    tsgi_prism_params *p = &P->prism;
-    *p = tsgi_default_prism();
+    tsg_prism_def *p = &P->prism;
+    *p = tsg_default_prism();
     add_int(s, "bars", &p->bars, "P", 3, 100000, "bars p (>= 3)");
     add_pos(s, "radius-bottom", &p->radius_bottom, "R", "m", "radius of the bottom nodes");
     add_pos(s, "radius-top", &p->radius_top, "R", "m", "radius of the top nodes");
@@ -189,12 +203,12 @@ static void setup(int k, params *P, optset *s, const char **name) {
     o->range = R_NONNEG;
     o->def = "lambda: 15";
     add(s, "fix-bottom", O_FLAG, &p->fix_bottom, NULL, "", "fix nodes 1..p")->def = "off";
-    common_opts(s, &p->c, name);
+    common_opts(s, &p->common, name);
     break;
   }
   case 1: {
-    tsgi_tower_params *p = &P->tower;
-    *p = tsgi_default_tower();
+    tsg_tower_def *p = &P->tower;
+    *p = tsg_default_tower();
     add_int(s, "stages", &p->stages, "N", 1, 10000000, "stages (prisms)");
     add_int(s, "bars", &p->bars, "P", 3, 100000, "bars per stage (>= 3)");
     add_int(s, "class", &p->klass, "1|2", 1, 2,
@@ -204,25 +218,25 @@ static void setup(int k, params *P, optset *s, const char **name) {
     add(s, "lambda", O_DOUBLE, &p->lambda, "L", "N/m", "bar force density of the prestress")
         ->range = R_NONNEG;
     add(s, "fix-bottom", O_FLAG, &p->fix_bottom, NULL, "", "fix the p bottom nodes")->def = "off";
-    common_opts(s, &p->c, name);
+    common_opts(s, &p->common, name);
     break;
   }
   case 2: {
-    tsgi_icosahedron_params *p = &P->ico;
-    *p = tsgi_default_icosahedron();
+    tsg_icosahedron_def *p = &P->ico;
+    *p = tsg_default_icosahedron();
     add_pos(s, "bar-length", &p->bar_length, "L", "m", "bar length")->def = "1";
     add_pos(s, "radius", &p->radius, "R", "m",
             "distance of the nodes from the centre, instead of --bar-length")
         ->def = "sqrt(5) L/4: 0.559";
     add(s, "gamma", O_DOUBLE, &p->gamma, "G", "N/m", "force density of every string")->range =
         R_NONNEG;
-    common_opts(s, &p->c, name);
+    common_opts(s, &p->common, name);
     break;
   }
   case 3:
   case 4: {
-    tsgi_selfsim_params *p = &P->ss;
-    *p = tsgi_default_selfsim();
+    tsg_selfsim_def *p = &P->ss;
+    *p = tsg_default_selfsim();
     add_int(s, "q", &p->q, "Q", 1, 10, "complexity (4^q bars)");
     add_pos(s, "length", &p->length, "L", "m", "end-to-end length along x");
     add_pos(s, "angle", &p->angle_deg, "DEG", "deg",
@@ -230,12 +244,12 @@ static void setup(int k, params *P, optset *s, const char **name) {
                    : "angle between a unit's bars and its axis (< 60)");
     add(s, "gamma", O_DOUBLE, &p->gamma, "G", "N/m", "force density of every string")->range =
         R_NONNEG;
-    common_opts(s, &p->c, name);
+    common_opts(s, &p->common, name);
     break;
   }
   default: {
-    tsgi_grid_params *p = &P->grid;
-    *p = tsgi_default_grid();
+    tsg_grid_def *p = &P->grid;
+    *p = tsg_default_grid();
     add_int(s, "nx", &p->nx, "NX", 1, 100000, "prisms along x");
     add_int(s, "ny", &p->ny, "NY", 1, 100000, "prisms along y");
     add_pos(s, "spacing", &p->spacing, "S", "m", "distance of neighbouring prism axes (> 2 R)");
@@ -249,7 +263,7 @@ static void setup(int k, params *P, optset *s, const char **name) {
         ->range = R_NONNEG;
     add(s, "fix-bottom", O_FLAG, &p->fix_bottom, NULL, "", "fix the bottom nodes of every prism")
         ->def = "off";
-    common_opts(s, &p->c, name);
+    common_opts(s, &p->common, name);
     break;
   }
   }
@@ -258,17 +272,17 @@ static void setup(int k, params *P, optset *s, const char **name) {
 static tsg_status run_kind(int k, const params *P, tsg_model **m, char *err, size_t n) {
   switch (k) {
   case 0:
-    return tsgi_gen_prism(&P->prism, m, err, n);
+    return tsg_generate_prism(&P->prism, m, err, n);
   case 1:
-    return tsgi_gen_tower(&P->tower, m, err, n);
+    return tsg_generate_tower(&P->tower, m, err, n);
   case 2:
-    return tsgi_gen_icosahedron(&P->ico, m, err, n);
+    return tsg_generate_icosahedron(&P->ico, m, err, n);
   case 3:
-    return tsgi_gen_tbar(&P->ss, m, err, n);
+    return tsg_generate_tbar(&P->ss, m, err, n);
   case 4:
-    return tsgi_gen_dbar(&P->ss, m, err, n);
+    return tsg_generate_dbar(&P->ss, m, err, n);
   default:
-    return tsgi_gen_grid(&P->grid, m, err, n);
+    return tsg_generate_grid(&P->grid, m, err, n);
   }
 }
 
@@ -287,14 +301,14 @@ static void general_usage(FILE *f) {
 static const char *current_value(const opt *o, char *buf, size_t n) {
   switch (o->type) {
   case O_DOUBLE:
-    snprintf(buf, n, "%.10g", *(const double *)o->ptr);
+    tsg_snprintf(buf, n, "%.10g", *(const double *)o->ptr);
     break;
   case O_INT:
     snprintf(buf, n, "%d", *(const int *)o->ptr);
     break;
   case O_VEC3: {
     const double *v = o->ptr;
-    snprintf(buf, n, "%g,%g,%g", v[0], v[1], v[2]);
+    tsg_snprintf(buf, n, "%g,%g,%g", v[0], v[1], v[2]);
     break;
   }
   default:
@@ -350,7 +364,7 @@ static int usage_error(const char *fmt, ...) {
 static int parse_double(const char *s, double *out) {
   char *end;
   errno = 0;
-  double x = strtod(s, &end);
+  double x = tsg_strtod(s, &end);
   if (end == s || *end || errno == ERANGE || !isfinite(x)) return -1;
   *out = x;
   return 0;
@@ -404,17 +418,12 @@ static int set_value(const opt *o, const char *v) {
     else
       return usage_error("--fluid must be water or none, got '%s'", v);
     return 0;
-  case O_METHOD: {
-    static const char *const names[] = {"dp45", "verner65", "fehlberg78", "bdf"};
-    static const tsg_method values[] = {TSG_METHOD_DP45, TSG_METHOD_VERNER65, TSG_METHOD_FEHLBERG78,
-                                        TSG_METHOD_BDF};
-    for (int i = 0; i < 4; i++)
-      if (!strcmp(v, names[i])) {
-        *(tsg_method *)o->ptr = values[i];
-        return 0;
-      }
-    return usage_error("--method must be dp45, verner65, fehlberg78 or bdf, got '%s'", v);
-  }
+  case O_METHOD:
+    if (tsg_method_from_name(v, (tsg_method *)o->ptr)) {
+      char names[256];
+      return usage_error("--method must be %s, got '%s'", method_list(names, sizeof names), v);
+    }
+    return 0;
   case O_TEXT:
     *(const char **)o->ptr = v;
     return 0;
@@ -461,6 +470,24 @@ static char *command_comment(int argc, char **argv) {
   }
   *p = 0;
   return s;
+}
+
+/* Write the model to @p path (atomically) or to standard output. */
+static tsg_status save_file(const tsg_model *m, const tsg_save_options *so, const char *path) {
+  char err[512];
+  tsg_status st = tsg_model_save_with(m, path, so, err, sizeof err);
+  if (st) fprintf(stderr, "tsgflow generate %s: %s\n", kind_name, err);
+  return st;
+}
+
+static tsg_status save_stdout(const tsg_model *m, const tsg_save_options *so) {
+  char *text = NULL;
+  size_t len = 0;
+  tsg_status st = tsg_model_to_yaml(m, so, &text, &len);
+  if (!st && (fwrite(text, 1, len, stdout) != len || fflush(stdout) != 0)) st = TSG_ERR_IO;
+  if (st) fprintf(stderr, "tsgflow generate %s: cannot write to standard output\n", kind_name);
+  tsg_free(text);
+  return st;
 }
 
 int cmd_generate(int argc, char **argv) {
@@ -545,15 +572,10 @@ int cmd_generate(int argc, char **argv) {
     return EXIT_INTERNAL;
   }
   char *comment = command_comment(argc, argv);
-  tsgi_yaml_meta meta = {name, comment};
-  if (path) {
-    st = tsgi_model_save_yaml(m, &meta, path, err, sizeof err);
-    if (st) fprintf(stderr, "tsgflow generate %s: %s\n", kind_name, err);
-  } else {
-    st = tsgi_model_write_yaml(m, &meta, stdout);
-    if (!st && fflush(stdout) != 0) st = TSG_ERR_IO;
-    if (st) fprintf(stderr, "tsgflow generate %s: cannot write to standard output\n", kind_name);
-  }
+  tsg_save_options so = tsg_default_save_options();
+  so.name = name;
+  so.comment = comment;
+  st = path ? save_file(m, &so, path) : save_stdout(m, &so);
   free(comment);
   tsg_model_destroy(&m);
   return cli_exit_for(st);

@@ -43,31 +43,31 @@ static const paper_case cases[] = {
 
 /* The paper's prism (MODEL.md §5) for one case. */
 static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, size_t n) {
-  tsgi_prism_params p = tsgi_default_prism();
+  tsg_prism_def p = tsg_default_prism();
   p.bars = 3;
   p.radius_bottom = p.radius_top = 0.25;
   p.height = 0.5;
   p.twist_deg = 150.0;
-  p.c.bar_mass = 0.5;
-  p.c.bar_diameter = 0.04;
-  p.c.stiffness = 2000.0;
-  p.c.damping = 0.1;
-  p.c.water = c->water;
-  p.c.flow_velocity[0] = c->flow;
-  p.c.sim.t_end = 5.0;
-  p.c.sim.output_dt = 0.01;
+  p.common.bar_mass = 0.5;
+  p.common.bar_diameter = 0.04;
+  p.common.stiffness = 2000.0;
+  p.common.damping = 0.1;
+  p.common.water = c->water;
+  p.common.flow_velocity[0] = c->flow;
+  p.common.sim.t_end = 5.0;
+  p.common.sim.output_dt = 0.01;
   /* the generator's self-stress for λ = 15 N/m: 5√3 N/m top and bottom, 15 N/m vertical */
   double gb, gt, gv;
-  tsgi_prism_equilibrium(3, 0.25, 0.25, 15.0, &gb, &gt, &gv);
+  tsg_prism_equilibrium(3, 0.25, 0.25, 15.0, &gb, &gt, &gv);
   if (c->landing) {
-    p.c.gravity = 9.81;
-    p.c.ground = 1;
-    p.c.lift = 1.0;
+    p.common.gravity = 9.81;
+    p.common.ground = 1;
+    p.common.lift = 1.0;
   } else {
     p.gamma_vertical = gt; /* 5√3 "to induce motion": vertical strings under-tensioned */
     p.fix_bottom = 1;
   }
-  return tsgi_gen_prism(&p, out, err, n);
+  return tsg_generate_prism(&p, out, err, n);
 }
 
 /* ---- measurements from a trajectory ------------------------------------------------ */

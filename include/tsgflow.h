@@ -29,8 +29,18 @@
 extern "C" {
 #endif
 
+/// Version of this header: MAJOR.MINOR.PATCH. The CMake project version is read from
+/// these three lines (CMakeLists.txt), and tsg_version() returns the same string for the
+/// library that was built (tests/io/test_version.c checks all three agree).
+#define TSG_VERSION_MAJOR 0
+#define TSG_VERSION_MINOR 1
+#define TSG_VERSION_PATCH 0
+#define TSG_VERSION_STR_(x) #x
+#define TSG_VERSION_STR(x) TSG_VERSION_STR_(x)
 /// Library version as a string "MAJOR.MINOR.PATCH".
-#define TSG_VERSION_STRING "0.1.0"
+#define TSG_VERSION_STRING                                                                         \
+  TSG_VERSION_STR(TSG_VERSION_MAJOR) "." TSG_VERSION_STR(TSG_VERSION_MINOR) "." TSG_VERSION_STR(  \
+      TSG_VERSION_PATCH)
 
 /// The one status table. X(name, value, message).
 #define TSG_STATUS_LIST(X)                                                                         \
@@ -57,8 +67,28 @@ typedef enum {
 /// Static message for a status (never NULL).
 TSG_API const char *tsg_status_string(tsg_status status);
 
-/// Library version string (never NULL).
+/// Library version string "MAJOR.MINOR.PATCH" of the library linked (never NULL); equal
+/// to TSG_VERSION_STRING of the header it was built with.
+/// @return a static string.
 TSG_API const char *tsg_version(void);
+
+/* ---- Locale-independent numbers (src/core/cnum.c) ---------------------------------- */
+/* The library reads and writes numbers with '.' as the decimal point whatever the
+ * process's or thread's locale (model files, checkpoints, outputs). These two calls give
+ * clients (the CLI, bindings) the same: they switch the calling thread to the C numeric
+ * locale for the call only (POSIX uselocale), so they are thread-safe. */
+
+/// strtod() in the C locale: "0.25" is 0.25 under any locale, "0,25" stops at the comma.
+/// @return the number read; *end (if @p end is not NULL) points after it (at @p s when
+/// nothing was read, also when no locale object could be made: errno is then ENOMEM).
+TSG_API double tsg_strtod(const char *s, char **end);
+/// snprintf() in the C locale.
+/// @return the number of characters the output needs (as snprintf), or < 0 on failure.
+TSG_API int tsg_snprintf(char *buf, size_t size, const char *fmt, ...)
+#if defined(__GNUC__) || defined(__clang__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
 
 /* ------------------------------------------------------------------------------------ */
 /* Model definition                                                                     */
@@ -197,6 +227,26 @@ typedef enum {
   TSG_SOLVER_SPARSE = 3 ///< Schur complement P G Pᵀ with KLU (symbolic analysis once)
 } tsg_solver;
 
+/* ---- Method and solver names (src/core/names.c: the one table) --------------------- */
+/* The names used in model files (`simulation: {method: dp45, solver: sparse}`), on the
+ * command line and in outputs. Values are consecutive from 0: list every name by calling
+ * tsg_method_name(0), (1), ... until it returns NULL. */
+
+/// Name of a method ("dp45", "verner65", "fehlberg78", "bdf").
+/// @return a static string; NULL for a value that is not a tsg_method.
+TSG_API const char *tsg_method_name(tsg_method method);
+/// The method called @p name (exact, case-sensitive).
+/// @return TSG_OK and *out set; TSG_ERR_ARG for a NULL pointer or an unknown name (*out
+/// unchanged).
+TSG_API tsg_status tsg_method_from_name(const char *name, tsg_method *out);
+/// Name of a solver ("auto", "lu", "pi", "sparse").
+/// @return a static string; NULL for a value that is not a tsg_solver.
+TSG_API const char *tsg_solver_name(tsg_solver solver);
+/// The solver called @p name (exact, case-sensitive).
+/// @return TSG_OK and *out set; TSG_ERR_ARG for a NULL pointer or an unknown name (*out
+/// unchanged).
+TSG_API tsg_status tsg_solver_from_name(const char *name, tsg_solver *out);
+
 /// Simulation options: filled by tsg_default_sim_options(), overridden by a model file's
 /// `simulation:` block (tsg_model_sim_options()) and by the caller.
 typedef struct {
@@ -297,6 +347,33 @@ TSG_API tsg_status tsg_model_load(const char *path, tsg_model **out, char *err, 
 /// NULL) receives a one-line message on failure.
 TSG_API tsg_status tsg_model_save(const tsg_model *model, const char *path, char *err,
                                   size_t err_size);
+
+/* ---- Saving with a name and a comment (src/io/save_api.c) -------------------------- */
+
+/// What a written model file carries besides the model.
+typedef struct {
+  size_t size;         ///< sizeof(tsg_save_options), set by tsg_default_save_options()
+  const char *name;    ///< written as `name: "..."`; NULL: none
+  const char *comment; ///< written as `# ...` lines at the top (newlines split it); NULL: none
+} tsg_save_options;
+/// @return options with no name and no comment.
+TSG_API tsg_save_options tsg_default_save_options(void);
+/// tsg_model_save() with @p options (NULL: the defaults); the file is written atomically
+/// (temporary file, fsync, rename), numbers in the C locale.
+/// @return TSG_OK; TSG_ERR_ARG (NULL model or path, options not from
+/// tsg_default_save_options()); TSG_ERR_IO (cannot write; @p err names the file and why);
+/// TSG_ERR_NOMEM.
+TSG_API tsg_status tsg_model_save_with(const tsg_model *model, const char *path,
+                                       const tsg_save_options *options, char *err,
+                                       size_t err_size);
+/// The tsgflow/1 YAML text of @p model (as tsg_model_save_with() writes it) in a new
+/// NUL-terminated buffer *text (free it with tsg_free()); *length (may be NULL) receives
+/// its length without the NUL.
+/// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_NOMEM.
+TSG_API tsg_status tsg_model_to_yaml(const tsg_model *model, const tsg_save_options *options,
+                                     char **text, size_t *length);
+/// Free memory the library handed over (tsg_model_to_yaml()); NULL is accepted.
+TSG_API void tsg_free(void *p);
 
 /// Model sizes after finalisation. Pointers may be NULL.
 typedef struct {
@@ -564,5 +641,6 @@ TSG_API void tsg_sim_interrupt(tsg_sim *sim);
 #ifdef __cplusplus
 }
 #endif
+#include "tsgflow_generators.h" /* generators: prism, tower, icosahedron, T/D-bar, grid */
 #include "tsgflow_statics.h" /* statics: prestress, equilibrium, form finding, modes */
 #endif /* TSGFLOW_H */

@@ -2,6 +2,7 @@
 # (include/ is its one include path besides plot/ itself), and it is the only target of
 # the project that links PLplot: libtsgflow does not.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+set_property(GLOBAL PROPERTY TSG_PC_MODULE_PLPLOT plplot) # for the package files
 file(GLOB TSG_PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 
 function(tsg_plot_library name type core)
@@ -17,5 +18,5 @@ endfunction()
 
 tsg_plot_library(tsgflow_plot_static STATIC tsgflow_static)
 tsg_plot_library(tsgflow_plot_shared SHARED tsgflow_shared)
-set_target_properties(tsgflow_plot_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(tsgflow_plot_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 add_library(tsgflow::plot ALIAS tsgflow_plot_shared)

@@ -92,7 +92,7 @@ static size_t parse_row(char *line, double *v, size_t cols, size_t *n_fields, lo
     if (k < cols) {
       char *q;
       errno = 0;
-      double x = strtod(p, &q);
+      double x = tsg_strtod(p, &q); /* '.' whatever the locale */
       while (*q == ' ' || *q == '\t')
         q++;
       if (q == p || *q || blank(p)) {

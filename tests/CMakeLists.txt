@@ -14,13 +14,15 @@ foreach(src ${TSG_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${TSG_WARN})
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
-    TSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TSG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  if(mod STREQUAL "plots")
+    TSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TSG_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    TSG_PROJECT_VERSION="${PROJECT_VERSION}")
+  if(mod STREQUAL "plots" OR name STREQUAL "io_test_locale")
     target_link_libraries(${name} PRIVATE tsgflow_plot_static)
   endif()
   target_link_libraries(${name} PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS})
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  # exit status 77: the test could not check anything here; ctest says "Skipped"
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
   if(name IN_LIST TSG_SLOW_TESTS)
     set_tests_properties(${name} PROPERTIES LABELS "c;slow")
   else()

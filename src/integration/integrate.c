@@ -14,8 +14,6 @@
  */
 #include "integration/integrate_impl.h"
 
-#include "fluid/fluid.h" /* tsgi_fluid_kinetic_energy (fluid books) */
-
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <math.h>
@@ -121,13 +119,13 @@ int tsgi_sim_rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
   yd[2 * nr + 1] = p.fluid;
   yd[2 * nr + 2] = p.ground;
   yd[2 * nr + 3] = p.friction;
-  yd[2 * nr + 4] = p.fluid_dissipation; /* fluid books (H4, issue #10 §6) */
   tsgi_dense_capture(s, t, y, yd);
   return 0;
 }
 
 static int is_erk(const tsg_sim *s) {
-  return s->o.method == TSG_METHOD_DP45 || s->o.method == TSG_METHOD_VERNER65;
+  return s->o.method == TSG_METHOD_DP45 || s->o.method == TSG_METHOD_VERNER65 ||
+         s->o.method == TSG_METHOD_FEHLBERG78;
 }
 
 static int is_bdf(const tsg_sim *s) {
@@ -146,52 +144,15 @@ static void fill_atol(const tsg_sim *s, N_Vector atol) {
     a[k] = k < 2 * s->m->nr ? s->o.atol : s->o.atol * fscale;
 }
 
-/* Verner 6(5) as ARKODE_VERNER_8_5_6 plus a ninth stage (c = 1/2, zero weights).
- * ARKODE 5.4 (SUNDIALS 6.4) takes the 8-stage table for first-same-as-last because its
- * last node is c = 1 (7 right-hand sides per step, measured) and reuses that stage as
- * f(t_new, y_new), which it is not: the method then converges at order 3 (fixed steps on
- * a nonlinear oscillator: error ratio 8 per halving; ~4e-4 at h = 0.2 where dp45 has
- * 1e-6). With a last stage that is not at c = 1 it converges at order 6 (ratio 64),
- * at 9 right-hand sides per step instead of 8. Harmless where ARKODE is right. */
-static ARKodeButcherTable verner65_table(void) {
-  ARKodeButcherTable v = ARKodeButcherTable_LoadERK(ARKODE_VERNER_8_5_6);
-  if (!v) return NULL;
-  const int s = v->stages + 1;
-  ARKodeButcherTable b = ARKodeButcherTable_Alloc(s, SUNTRUE);
-  if (b) {
-    b->q = v->q;
-    b->p = v->p;
-    for (int i = 0; i < s - 1; i++) {
-      for (int j = 0; j < s - 1; j++)
-        b->A[i][j] = v->A[i][j];
-      b->c[i] = v->c[i];
-      b->b[i] = v->b[i];
-      b->d[i] = v->d[i];
-    }
-    b->A[s - 1][0] = 0.5;
-    b->c[s - 1] = 0.5;
-    b->b[s - 1] = b->d[s - 1] = 0.0;
-  }
-  ARKodeButcherTable_Free(v);
-  return b;
-}
-
-static int erk_set_table(tsg_sim *s) {
-  if (s->o.method == TSG_METHOD_VERNER65) {
-    ARKodeButcherTable b = verner65_table();
-    int flag = b ? ERKStepSetTable(s->mem, b) : -1;
-    ARKodeButcherTable_Free(b);
-    return flag;
-  }
-  return ERKStepSetTableNum(s->mem, ARKODE_DORMAND_PRINCE_7_4_5);
-}
-
 static int erk_init(tsg_sim *s, double t0, N_Vector atol) {
   s->mem = ERKStepCreate(tsgi_sim_rhs, t0, s->y, s->ctx);
   if (!s->mem) return -1;
+  ARKODE_ERKTableID tab = s->o.method == TSG_METHOD_VERNER65     ? ARKODE_VERNER_8_5_6
+                          : s->o.method == TSG_METHOD_FEHLBERG78 ? ARKODE_FEHLBERG_13_7_8
+                                                                 : ARKODE_DORMAND_PRINCE_7_4_5;
   int flag = ERKStepSetErrHandlerFn(s->mem, err_handler, s);
   flag |= ERKStepSetUserData(s->mem, s);
-  flag |= erk_set_table(s);
+  flag |= ERKStepSetTableNum(s->mem, tab);
   flag |= ERKStepSVtolerances(s->mem, s->o.rtol, atol);
   flag |= ERKStepSetMaxNumSteps(s->mem, s->o.max_steps);
   if (s->o.min_step > 0) flag |= ERKStepSetMinStep(s->mem, s->o.min_step);
@@ -861,10 +822,6 @@ tsg_status tsg_sim_get_energy(const tsg_sim *s, tsg_energy *e) {
   e->work_fluid = y[1];
   e->work_ground = y[2];
   e->work_friction = y[3];
-  /* fluid books (H4, issue #10 §6): drag dissipation integrated, the rest by difference */
-  e->work_fluid_dissipation = y[4];
-  e->work_fluid_exchange = y[1] - y[4];
-  e->fluid_kinetic = tsgi_fluid_kinetic_energy(m, s->t, s->n_out, s->nd_out);
   return TSG_OK;
 }
 

@@ -1417,11 +1417,16 @@ static int parse_tree(loader *L, const char *buf, size_t len, int json) {
     const ynode *open = NULL;
     for (int d = depth - 1; d >= 0 && !open; d--)
       if (stack[d].node->flow) open = stack[d].node;
-    if (open && (strstr(msg, "without a closing") || strstr(msg, "missing comma")))
-      fail_pos(L, TSG_ERR_INPUT, el, ec, "%s (the %s opened at line %d, column %d)", msg,
-               open->kind == Y_SEQ ? "[" : "{", open->line, open->col);
+    /* tsgflow's words first, libfyaml's (which change between its versions) after the
+       colon: the .err files of tests/bad-input match only the part before it */
+    const char *lang = json ? "JSON" : "YAML";
+    if (open)
+      fail_pos(L, TSG_ERR_INPUT, el, ec,
+               "%s syntax error inside the %s opened at line %d, "
+               "column %d: %s",
+               lang, open->kind == Y_SEQ ? "[" : "{", open->line, open->col, msg);
     else
-      fail_pos(L, TSG_ERR_INPUT, el, ec, "%s", msg);
+      fail_pos(L, TSG_ERR_INPUT, el, ec, "%s syntax error: %s", lang, msg);
   }
   fy_parser_destroy(fyp);
   fy_diag_destroy(diag);

@@ -57,32 +57,13 @@ static void put_quoted(FILE *f, const char *s) {
   fputc('"', f);
 }
 
+/* The names of the one table (src/core/names.c); an unknown value writes the default. */
 static const char *method_name(tsg_method m) {
-  switch (m) {
-  case TSG_METHOD_DP45:
-    return "dp45";
-  case TSG_METHOD_VERNER65:
-    return "verner65";
-  case TSG_METHOD_FEHLBERG78:
-    return "fehlberg78";
-  case TSG_METHOD_BDF:
-    return "bdf";
-  }
-  return "dp45";
+  return tsg_method_name(m) ? tsg_method_name(m) : "dp45";
 }
 
 static const char *solver_name(tsg_solver s) {
-  switch (s) {
-  case TSG_SOLVER_AUTO:
-    return "auto";
-  case TSG_SOLVER_LU:
-    return "lu";
-  case TSG_SOLVER_PI:
-    return "pi";
-  case TSG_SOLVER_SPARSE:
-    return "sparse";
-  }
-  return "auto";
+  return tsg_solver_name(s) ? tsg_solver_name(s) : "auto";
 }
 
 static const char *rest_key(tsg_rest_kind k) {
@@ -156,7 +137,7 @@ static void write_simulation(FILE *f, const tsg_sim_options *o) {
   fputs("}\n", f);
 }
 
-tsg_status tsgi_model_write_yaml(const tsg_model *m, const tsgi_yaml_meta *meta, FILE *f) {
+tsg_status tsgi_model_write_yaml_c(const tsg_model *m, const tsgi_yaml_meta *meta, FILE *f) {
   if (!m || !f) return TSG_ERR_ARG;
   char a[40], b[40], c[40], d[40];
   if (meta && meta->comment) {

@@ -18,6 +18,7 @@
  * geometrically and nothing searches over pairs of members.
  */
 #include "model/generators.h"
+#include "core/errbuf.h"
 #include "core/vec3.h"
 
 #include <math.h>
@@ -27,8 +28,8 @@
 
 /* ---- defaults ---------------------------------------------------------------------- */
 
-tsgi_gen_common tsgi_default_gen_common(void) {
-  tsgi_gen_common c;
+tsg_generator_common tsg_default_generator_common(void) {
+  tsg_generator_common c;
   memset(&c, 0, sizeof c);
   c.bar_mass = 0.5;
   c.bar_diameter = 0.04;
@@ -38,10 +39,11 @@ tsgi_gen_common tsgi_default_gen_common(void) {
   return c;
 }
 
-tsgi_prism_params tsgi_default_prism(void) {
-  tsgi_prism_params p;
+tsg_prism_def tsg_default_prism(void) {
+  tsg_prism_def p;
   memset(&p, 0, sizeof p);
-  p.c = tsgi_default_gen_common();
+  p.size = sizeof p;
+  p.common = tsg_default_generator_common();
   p.bars = 3;
   p.radius_bottom = 0.25;
   p.radius_top = 0.25;
@@ -52,10 +54,11 @@ tsgi_prism_params tsgi_default_prism(void) {
   return p;
 }
 
-tsgi_tower_params tsgi_default_tower(void) {
-  tsgi_tower_params p;
+tsg_tower_def tsg_default_tower(void) {
+  tsg_tower_def p;
   memset(&p, 0, sizeof p);
-  p.c = tsgi_default_gen_common();
+  p.size = sizeof p;
+  p.common = tsg_default_generator_common();
   p.stages = 3;
   p.bars = 3;
   p.klass = 1;
@@ -65,20 +68,22 @@ tsgi_tower_params tsgi_default_tower(void) {
   return p;
 }
 
-tsgi_icosahedron_params tsgi_default_icosahedron(void) {
-  tsgi_icosahedron_params p;
+tsg_icosahedron_def tsg_default_icosahedron(void) {
+  tsg_icosahedron_def p;
   memset(&p, 0, sizeof p);
-  p.c = tsgi_default_gen_common();
+  p.size = sizeof p;
+  p.common = tsg_default_generator_common();
   p.bar_length = NAN;
   p.radius = NAN;
   p.gamma = 10.0;
   return p;
 }
 
-tsgi_selfsim_params tsgi_default_selfsim(void) {
-  tsgi_selfsim_params p;
+tsg_selfsim_def tsg_default_selfsim(void) {
+  tsg_selfsim_def p;
   memset(&p, 0, sizeof p);
-  p.c = tsgi_default_gen_common();
+  p.size = sizeof p;
+  p.common = tsg_default_generator_common();
   p.q = 2;
   p.length = 1.0;
   p.angle_deg = 15.0;
@@ -86,10 +91,11 @@ tsgi_selfsim_params tsgi_default_selfsim(void) {
   return p;
 }
 
-tsgi_grid_params tsgi_default_grid(void) {
-  tsgi_grid_params p;
+tsg_grid_def tsg_default_grid(void) {
+  tsg_grid_def p;
   memset(&p, 0, sizeof p);
-  p.c = tsgi_default_gen_common();
+  p.size = sizeof p;
+  p.common = tsg_default_generator_common();
   p.nx = 3;
   p.ny = 3;
   p.spacing = 1.0;
@@ -101,19 +107,42 @@ tsgi_grid_params tsgi_default_grid(void) {
   return p;
 }
 
-void tsgi_prism_equilibrium(int p, double r_bottom, double r_top, double lambda,
-                            double *gamma_bottom, double *gamma_top, double *gamma_vertical) {
+tsg_status tsg_prism_equilibrium(int p, double r_bottom, double r_top, double lambda,
+                                 double *gamma_bottom, double *gamma_top, double *gamma_vertical) {
+  if (p < 3 || !(r_bottom > 0) || !(r_top > 0)) return TSG_ERR_ARG;
   double s = sin(TSG_PI / p);
   if (gamma_bottom) *gamma_bottom = lambda * r_top / (2.0 * r_bottom * s);
   if (gamma_top) *gamma_top = lambda * r_bottom / (2.0 * r_top * s);
   if (gamma_vertical) *gamma_vertical = lambda;
+  return TSG_OK;
+}
+
+/* ---- definitions of any size ------------------------------------------------------- */
+
+/* The caller's definition @p def as this library reads it: @p own holds the defaults and
+ * receives the first def->size bytes of @p def (a caller built against an older header
+ * passes fewer fields; the rest keep their defaults). A size that was never set (not from
+ * tsg_default_*()) or that is larger than this library knows is refused. */
+static tsg_status take_def(const void *def, void *own, size_t own_size, const char *type, char *err,
+                           size_t err_size) {
+  size_t given;
+  memcpy(&given, def, sizeof given); /* every definition starts with its size */
+  const size_t smallest = sizeof(size_t) + sizeof(tsg_generator_common);
+  if (given < smallest || given > own_size)
+    return tsgi_errf(err, err_size, TSG_ERR_ARG,
+                     "%s: size %zu is not a size this library knows (%zu); start from its "
+                     "tsg_default_*() function",
+                     type, given, own_size);
+  memcpy(own, def, given);
+  memcpy(own, &own_size, sizeof own_size);
+  return TSG_OK;
 }
 
 /* ---- a small builder that remembers the first failure ------------------------------ */
 
 typedef struct {
   tsg_model *m;
-  const tsgi_gen_common *c;
+  const tsg_generator_common *c;
   tsg_status st;
   char *err;
   size_t err_size;
@@ -147,7 +176,7 @@ static int positive(double x) {
 }
 
 /* Check the options every kind shares; start the model. */
-static void begin(builder *b, const tsgi_gen_common *c, char *err, size_t err_size) {
+static void begin(builder *b, const tsg_generator_common *c, char *err, size_t err_size) {
   memset(b, 0, sizeof *b);
   b->c = c;
   b->err = err;
@@ -234,7 +263,7 @@ static void fix(builder *b, int n) {
 
 /* Environment and simulation block; hand over the (unfinalised) model or clean up. */
 static tsg_status finish(builder *b, tsg_model **out) {
-  const tsgi_gen_common *c = b->c;
+  const tsg_generator_common *c = b->c;
   if (!b->st) {
     double g[3] = {0.0, 0.0, c->gravity == 0 ? 0.0 : -c->gravity};
     check_api(b, tsg_model_set_gravity(b->m, g));
@@ -328,11 +357,16 @@ static int add_prism(builder *b, const prism_geom *g) {
   return first;
 }
 
-tsg_status tsgi_gen_prism(const tsgi_prism_params *pp, tsg_model **out, char *err,
-                          size_t err_size) {
-  if (!pp || !out) return TSG_ERR_ARG;
+tsg_status tsg_generate_prism(const tsg_prism_def *def, tsg_model **out, char *err,
+                              size_t err_size) {
+  if (!def || !out) return TSG_ERR_ARG;
+  *out = NULL;
+  tsg_prism_def own = tsg_default_prism();
+  tsg_status st = take_def(def, &own, sizeof own, "tsg_prism_def", err, err_size);
+  if (st) return st;
+  const tsg_prism_def *pp = &own;
   builder b;
-  begin(&b, &pp->c, err, err_size);
+  begin(&b, &pp->common, err, err_size);
   const int p = pp->bars;
   if (!b.st && p < 3) fail(&b, TSG_ERR_ARG, "a prism needs at least 3 bars, got %d", p);
   if (!b.st) too_large(&b, 5.0 * p);
@@ -346,12 +380,12 @@ tsg_status tsgi_gen_prism(const tsgi_prism_params *pp, tsg_model **out, char *er
     prism_geom g;
     memset(&g, 0, sizeof g);
     g.p = p;
-    g.z0 = pp->c.lift;
+    g.z0 = pp->common.lift;
     g.rb = pp->radius_bottom;
     g.rt = pp->radius_top;
     g.h = pp->height;
     g.twist = isnan(pp->twist_deg) ? equilibrium_twist(p) : deg(pp->twist_deg);
-    tsgi_prism_equilibrium(p, g.rb, g.rt, pp->lambda, &g.gb, &g.gt, &g.gv);
+    tsg_prism_equilibrium(p, g.rb, g.rt, pp->lambda, &g.gb, &g.gt, &g.gv);
     if (!isnan(pp->gamma_bottom)) g.gb = pp->gamma_bottom;
     if (!isnan(pp->gamma_top)) g.gt = pp->gamma_top;
     if (!isnan(pp->gamma_vertical)) g.gv = pp->gamma_vertical;
@@ -368,11 +402,16 @@ tsg_status tsgi_gen_prism(const tsgi_prism_params *pp, tsg_model **out, char *er
 
 /* ---- tower ------------------------------------------------------------------------- */
 
-tsg_status tsgi_gen_tower(const tsgi_tower_params *tp, tsg_model **out, char *err,
-                          size_t err_size) {
-  if (!tp || !out) return TSG_ERR_ARG;
+tsg_status tsg_generate_tower(const tsg_tower_def *def, tsg_model **out, char *err,
+                              size_t err_size) {
+  if (!def || !out) return TSG_ERR_ARG;
+  *out = NULL;
+  tsg_tower_def own = tsg_default_tower();
+  tsg_status st = take_def(def, &own, sizeof own, "tsg_tower_def", err, err_size);
+  if (st) return st;
+  const tsg_tower_def *tp = &own;
   builder b;
-  begin(&b, &tp->c, err, err_size);
+  begin(&b, &tp->common, err, err_size);
   const int p = tp->bars, N = tp->stages;
   if (!b.st && p < 3) fail(&b, TSG_ERR_ARG, "a tower stage needs at least 3 bars, got %d", p);
   if (!b.st && N < 1) fail(&b, TSG_ERR_ARG, "a tower needs at least 1 stage, got %d", N);
@@ -385,10 +424,10 @@ tsg_status tsgi_gen_tower(const tsgi_tower_params *tp, tsg_model **out, char *er
     fail(&b, TSG_ERR_ARG, "bar force density must be >= 0 N/m");
   if (b.st) return finish(&b, out);
 
-  const double r = tp->radius, h = tp->height, z0 = tp->c.lift;
+  const double r = tp->radius, h = tp->height, z0 = tp->common.lift;
   const double alpha = equilibrium_twist(p), phi = 2.0 * TSG_PI / p;
   double gring, gv;
-  tsgi_prism_equilibrium(p, r, r, tp->lambda, &gring, NULL, &gv);
+  tsg_prism_equilibrium(p, r, r, tp->lambda, &gring, NULL, &gv);
   if (tp->klass == 2) {
     /* layers 0..N; layer l at angle offset α for odd l: stage s twists by +α (s odd) or
        −α (s even), so consecutive bars zigzag and every interior node joins two bars */
@@ -448,11 +487,16 @@ tsg_status tsgi_gen_tower(const tsgi_tower_params *tp, tsg_model **out, char *er
 
 /* ---- icosahedron ------------------------------------------------------------------- */
 
-tsg_status tsgi_gen_icosahedron(const tsgi_icosahedron_params *ip, tsg_model **out, char *err,
-                                size_t err_size) {
-  if (!ip || !out) return TSG_ERR_ARG;
+tsg_status tsg_generate_icosahedron(const tsg_icosahedron_def *def, tsg_model **out, char *err,
+                                    size_t err_size) {
+  if (!def || !out) return TSG_ERR_ARG;
+  *out = NULL;
+  tsg_icosahedron_def own = tsg_default_icosahedron();
+  tsg_status st = take_def(def, &own, sizeof own, "tsg_icosahedron_def", err, err_size);
+  if (st) return st;
+  const tsg_icosahedron_def *ip = &own;
   builder b;
-  begin(&b, &ip->c, err, err_size);
+  begin(&b, &ip->common, err, err_size);
   double L = 1.0;
   if (!b.st && !isnan(ip->bar_length) && !isnan(ip->radius))
     fail(&b, TSG_ERR_ARG, "give the bar length or the radius, not both");
@@ -465,7 +509,7 @@ tsg_status tsgi_gen_icosahedron(const tsgi_icosahedron_params *ip, tsg_model **o
   /* three orthogonal pairs of parallel bars, spaced 2s = L/2 apart (the spacing at which
      equal string force densities balance); coordinates (±L/2, 0, ±s) and their cyclic
      permutations, centre at lift + L/2 so that the lowest nodes sit at z = lift */
-  const double a = 0.5 * L, s = 0.25 * L, zc = ip->c.lift + a;
+  const double a = 0.5 * L, s = 0.25 * L, zc = ip->common.lift + a;
   static const int perm[3][3] = {{0, 1, 2}, {2, 0, 1}, {1, 2, 0}};
   double xyz[12][3];
   for (int k = 0; k < 3; k++)                             /* bar direction: x, y, z */
@@ -523,11 +567,16 @@ static int push_point(pointbuf *p, const double *x) {
      T-bar: bars a-m, m-b, m-c, m-d; strings a-c, c-b, b-d, d-a.
      D-bar: bars a-c, c-b, a-d, d-b; string c-d.
    Strings are added to the model as they appear, bars only at the last level. */
-static tsg_status gen_selfsim(const tsgi_selfsim_params *sp, int dbar, tsg_model **out, char *err,
+static tsg_status gen_selfsim(const tsg_selfsim_def *def, int dbar, tsg_model **out, char *err,
                               size_t err_size) {
-  if (!sp || !out) return TSG_ERR_ARG;
+  if (!def || !out) return TSG_ERR_ARG;
+  *out = NULL;
+  tsg_selfsim_def own = tsg_default_selfsim();
+  tsg_status st = take_def(def, &own, sizeof own, "tsg_selfsim_def", err, err_size);
+  if (st) return st;
+  const tsg_selfsim_def *sp = &own;
   builder b;
-  begin(&b, &sp->c, err, err_size);
+  begin(&b, &sp->common, err, err_size);
   const char *kind = dbar ? "D-bar" : "T-bar";
   if (!b.st && (sp->q < 1 || sp->q > 10))
     fail(&b, TSG_ERR_ARG, "%s complexity q must be in 1..10, got %d", kind, sp->q);
@@ -536,7 +585,7 @@ static tsg_status gen_selfsim(const tsgi_selfsim_params *sp, int dbar, tsg_model
     fail(&b, TSG_ERR_ARG, "%s angle must be in (0, 60) degrees, got %g", kind, sp->angle_deg);
   if (b.st) return finish(&b, out);
 
-  const double t = tan(deg(sp->angle_deg)), z = sp->c.lift;
+  const double t = tan(deg(sp->angle_deg)), z = sp->common.lift;
   size_t nbars = (size_t)1 << (2 * sp->q);
   pointbuf pts = {NULL, 0, 0};
   int *cur = malloc(sizeof(int) * 2 * nbars), *next = malloc(sizeof(int) * 2 * nbars);
@@ -603,13 +652,13 @@ static tsg_status gen_selfsim(const tsgi_selfsim_params *sp, int dbar, tsg_model
   return finish(&b, out);
 }
 
-tsg_status tsgi_gen_tbar(const tsgi_selfsim_params *p, tsg_model **out, char *err,
-                         size_t err_size) {
+tsg_status tsg_generate_tbar(const tsg_selfsim_def *p, tsg_model **out, char *err,
+                             size_t err_size) {
   return gen_selfsim(p, 0, out, err, err_size);
 }
 
-tsg_status tsgi_gen_dbar(const tsgi_selfsim_params *p, tsg_model **out, char *err,
-                         size_t err_size) {
+tsg_status tsg_generate_dbar(const tsg_selfsim_def *p, tsg_model **out, char *err,
+                             size_t err_size) {
   return gen_selfsim(p, 1, out, err, err_size);
 }
 
@@ -634,10 +683,15 @@ static void closest_pair(const double *xyz, int p, const double *shift, int *bi,
     }
 }
 
-tsg_status tsgi_gen_grid(const tsgi_grid_params *gp, tsg_model **out, char *err, size_t err_size) {
-  if (!gp || !out) return TSG_ERR_ARG;
+tsg_status tsg_generate_grid(const tsg_grid_def *def, tsg_model **out, char *err, size_t err_size) {
+  if (!def || !out) return TSG_ERR_ARG;
+  *out = NULL;
+  tsg_grid_def own = tsg_default_grid();
+  tsg_status st = take_def(def, &own, sizeof own, "tsg_grid_def", err, err_size);
+  if (st) return st;
+  const tsg_grid_def *gp = &own;
   builder b;
-  begin(&b, &gp->c, err, err_size);
+  begin(&b, &gp->common, err, err_size);
   const int p = gp->bars, nx = gp->nx, ny = gp->ny;
   if (!b.st && p < 3) fail(&b, TSG_ERR_ARG, "a prism needs at least 3 bars, got %d", p);
   if (!b.st && (nx < 1 || ny < 1))
@@ -657,9 +711,9 @@ tsg_status tsgi_gen_grid(const tsgi_grid_params *gp, tsg_model **out, char *err,
   g.p = p;
   g.rb = g.rt = gp->radius;
   g.h = gp->height;
-  g.z0 = gp->c.lift;
+  g.z0 = gp->common.lift;
   g.twist = equilibrium_twist(p);
-  tsgi_prism_equilibrium(p, g.rb, g.rt, gp->lambda, &g.gb, &g.gt, &g.gv);
+  tsg_prism_equilibrium(p, g.rb, g.rt, gp->lambda, &g.gb, &g.gt, &g.gv);
   for (int iy = 0; iy < ny && !b.st; iy++)
     for (int ix = 0; ix < nx && !b.st; ix++) {
       g.cx = gp->spacing * ix;

@@ -58,8 +58,8 @@ deep=$(head -c 1048576 /dev/zero | tr '\0' '[')
 for start in '&a ' '*a ' '!!seq ' "'q' " '"q" ' $'\r'; do
   { echo 'format: tsgflow/1'; printf 'description: %s%s\n' "$start" "$deep"; } > deep.yaml
   timed_check deep.yaml 5; ok test $rc -eq 2
-  # the depth message, or libfyaml's own for text after a quoted scalar: one line, at once
-  ok grep -Eq "^deep.yaml:[0-9]+:[0-9]+: error: (nesting deeper than 64 levels|invalid trailing content)" deep.yaml.err
+  # the depth message, or a syntax error for text after a quoted scalar: one line, at once
+  ok grep -Eq "^deep.yaml:[0-9]+:[0-9]+: error: (nesting deeper than 64 levels|YAML syntax error: .+)" deep.yaml.err
   ok test "$(wc -l < deep.yaml.err)" -eq 1
 done
 

@@ -94,38 +94,38 @@ static tsg_model *with_fix(tsg_model *m) {
 
 static void all_generators(void) {
   tsg_model *m = NULL;
-  tsgi_prism_params p = tsgi_default_prism();
+  tsg_prism_def p = tsg_default_prism();
   p.fix_bottom = 1;
   p.bars = 5;
-  tsgi_gen_prism(&p, &m, NULL, 0);
+  tsg_generate_prism(&p, &m, NULL, 0);
   compare("prism p=5, bottom fixed", m);
   tsg_model_destroy(&m);
   for (int klass = 1; klass <= 2; klass++) {
-    tsgi_tower_params tw = tsgi_default_tower();
+    tsg_tower_def tw = tsg_default_tower();
     tw.stages = 4;
     tw.klass = klass;
     tw.fix_bottom = 1;
-    tsgi_gen_tower(&tw, &m, NULL, 0);
+    tsg_generate_tower(&tw, &m, NULL, 0);
     compare(klass == 1 ? "tower class 1" : "tower class 2", m);
     tsg_model_destroy(&m);
   }
-  tsgi_icosahedron_params ic = tsgi_default_icosahedron();
-  tsgi_gen_icosahedron(&ic, &m, NULL, 0);
+  tsg_icosahedron_def ic = tsg_default_icosahedron();
+  tsg_generate_icosahedron(&ic, &m, NULL, 0);
   compare("icosahedron, node 1 fixed", with_fix(m));
   tsg_model_destroy(&m);
-  tsgi_selfsim_params ss = tsgi_default_selfsim();
+  tsg_selfsim_def ss = tsg_default_selfsim();
   ss.q = 2;
-  tsgi_gen_tbar(&ss, &m, NULL, 0);
+  tsg_generate_tbar(&ss, &m, NULL, 0);
   compare("T-bar q=2, node 1 fixed", with_fix(m));
   tsg_model_destroy(&m);
-  tsgi_gen_dbar(&ss, &m, NULL, 0);
+  tsg_generate_dbar(&ss, &m, NULL, 0);
   compare("D-bar q=2, node 1 fixed", with_fix(m));
   tsg_model_destroy(&m);
-  tsgi_grid_params g = tsgi_default_grid();
+  tsg_grid_def g = tsg_default_grid();
   g.nx = 2;
   g.ny = 2;
   g.fix_bottom = 1;
-  tsgi_gen_grid(&g, &m, NULL, 0);
+  tsg_generate_grid(&g, &m, NULL, 0);
   compare("grid 2x2", m);
   tsg_model_destroy(&m);
 }

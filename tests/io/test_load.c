@@ -132,6 +132,18 @@ static void test_examples_load(void) {
 
 /* ---- (2) every bad input gives exactly its expected line ---------------------------- */
 
+/* The error line matches its expectation: exactly, or, for an expectation ending in ": ..."
+ * (syntax errors, whose last part is libfyaml's wording), as a prefix up to the "..."
+ * followed by a non-empty description (tests/bad-input/README.md). */
+static int error_matches(const char *err, const char *expect) {
+  const size_t n = strlen(expect);
+  if (n >= 5 && !strcmp(expect + n - 5, ": ...")) {
+    const size_t keep = n - 3; /* up to and including ": " */
+    return !strncmp(err, expect, keep) && strlen(err) > keep;
+  }
+  return !strcmp(err, expect);
+}
+
 static void test_bad_inputs(void) {
   char cwd[4096];
   CHECK(getcwd(cwd, sizeof cwd) != NULL);
@@ -155,9 +167,9 @@ static void test_bad_inputs(void) {
     CHECK(m == NULL);
     if (st != TSG_OK) m = NULL; /* never destroy the sentinel */
     CHECK(strchr(err, '\n') == NULL);
-    if (strcmp(err, expect))
+    if (!error_matches(err, expect))
       fprintf(stderr, "%s:\n  got      %s\n  expected %s\n", names[i], err, expect);
-    CHECK(strcmp(err, expect) == 0);
+    CHECK(error_matches(err, expect));
     tsg_model_destroy(&m);
   }
   free_names(names);

@@ -144,9 +144,9 @@ static void check_self_stress(const tsg_model *m, const char *what) {
 /* ---- prism ------------------------------------------------------------------------- */
 
 static void test_prism_paper(void) {
-  tsgi_prism_params p = tsgi_default_prism();
+  tsg_prism_def p = tsg_default_prism();
   tsg_model *m = NULL;
-  CHECK_OK(tsgi_gen_prism(&p, &m, NULL, 0));
+  CHECK_OK(tsg_generate_prism(&p, &m, NULL, 0));
   if (!m) return;
   CHECK(m->n_nodes == 6 && m->n_bars == 3 && m->n_strings == 9 && m->n_cons == 0);
   for (int i = 0; i < 3; i++) {
@@ -194,7 +194,7 @@ static void test_prism_paper(void) {
 
   /* --fix-bottom: 9 constraint rows */
   p.fix_bottom = 1;
-  CHECK_OK(tsgi_gen_prism(&p, &m, NULL, 0));
+  CHECK_OK(tsg_generate_prism(&p, &m, NULL, 0));
   CHECK_OK(tsg_model_finalize(m));
   CHECK_OK(tsg_model_get_info(m, &info));
   CHECK(info.constraints == 3 && info.constraint_rows == 9);
@@ -205,11 +205,11 @@ static void test_prism_paper(void) {
 static void test_prism_general_p(void) {
   for (int p = 3; p <= 12; p++)
     for (int unequal = 0; unequal < 2; unequal++) {
-      tsgi_prism_params pp = tsgi_default_prism();
+      tsg_prism_def pp = tsg_default_prism();
       pp.bars = p;
       if (unequal) pp.radius_bottom = 0.4, pp.radius_top = 0.15, pp.height = 0.8;
       tsg_model *m = NULL;
-      CHECK_OK(tsgi_gen_prism(&pp, &m, NULL, 0));
+      CHECK_OK(tsg_generate_prism(&pp, &m, NULL, 0));
       if (!m) continue;
       CHECK(m->n_nodes == 2 * p && m->n_bars == p && m->n_strings == 3 * p);
       char what[64];
@@ -224,10 +224,10 @@ static void test_prism_general_p(void) {
       tsg_model_destroy(&m);
     }
   /* off the equilibrium twist the default set does not balance */
-  tsgi_prism_params pp = tsgi_default_prism();
+  tsg_prism_def pp = tsg_default_prism();
   pp.twist_deg = 120;
   tsg_model *m = NULL;
-  CHECK_OK(tsgi_gen_prism(&pp, &m, NULL, 0));
+  CHECK_OK(tsg_generate_prism(&pp, &m, NULL, 0));
   if (m) CHECK(equilibrium_residual(m, NULL) > 1e-3);
   tsg_model_destroy(&m);
 }
@@ -249,12 +249,12 @@ static void test_tower(void) {
   for (int klass = 1; klass <= 2; klass++)
     for (int p = 3; p <= 5; p++)
       for (int N = 1; N <= 4; N++) {
-        tsgi_tower_params tp = tsgi_default_tower();
+        tsg_tower_def tp = tsg_default_tower();
         tp.klass = klass;
         tp.bars = p;
         tp.stages = N;
         tsg_model *m = NULL;
-        CHECK_OK(tsgi_gen_tower(&tp, &m, NULL, 0));
+        CHECK_OK(tsg_generate_tower(&tp, &m, NULL, 0));
         if (!m) continue;
         if (klass == 1) {
           CHECK(m->n_nodes == 2 * p * N && m->n_bars == p * N && m->n_strings == 3 * p * N);
@@ -273,21 +273,21 @@ static void test_tower(void) {
         tsg_model_destroy(&m);
       }
   /* class 1 with fixed bottom: only the fixings */
-  tsgi_tower_params tp = tsgi_default_tower();
+  tsg_tower_def tp = tsg_default_tower();
   tp.fix_bottom = 1;
   tsg_model *m = NULL;
   tsg_model_info info;
-  CHECK_OK(tsgi_gen_tower(&tp, &m, NULL, 0));
+  CHECK_OK(tsg_generate_tower(&tp, &m, NULL, 0));
   if (m) {
     finalize_and_info(m, &info);
     CHECK(info.constraint_rows == 9);
   }
   tsg_model_destroy(&m);
   /* class 2 alternates chirality: the two bars at an interior node lie mirrored */
-  tp = tsgi_default_tower();
+  tp = tsg_default_tower();
   tp.klass = 2;
   tp.stages = 2;
-  CHECK_OK(tsgi_gen_tower(&tp, &m, NULL, 0));
+  CHECK_OK(tsg_generate_tower(&tp, &m, NULL, 0));
   if (m) {
     const double *a = xyz_of(m, 1), *b = xyz_of(m, 4), *c = xyz_of(m, 7);
     CHECK_NEAR(a[0], c[0], 1e-15);
@@ -298,9 +298,9 @@ static void test_tower(void) {
 }
 
 static void test_icosahedron(void) {
-  tsgi_icosahedron_params ip = tsgi_default_icosahedron();
+  tsg_icosahedron_def ip = tsg_default_icosahedron();
   tsg_model *m = NULL;
-  CHECK_OK(tsgi_gen_icosahedron(&ip, &m, NULL, 0));
+  CHECK_OK(tsg_generate_icosahedron(&ip, &m, NULL, 0));
   if (!m) return;
   CHECK(m->n_nodes == 12 && m->n_bars == 6 && m->n_strings == 24);
   double zmin = INFINITY;
@@ -325,7 +325,7 @@ static void test_icosahedron(void) {
   tsg_model_destroy(&m);
   /* --radius instead of --bar-length */
   ip.radius = sqrt(5.0) / 4 * 2.0;
-  CHECK_OK(tsgi_gen_icosahedron(&ip, &m, NULL, 0));
+  CHECK_OK(tsg_generate_icosahedron(&ip, &m, NULL, 0));
   if (m) CHECK_NEAR(dist(xyz_of(m, 1), xyz_of(m, 2)), 2.0, 1e-12);
   tsg_model_destroy(&m);
 }
@@ -337,10 +337,10 @@ static int ipow4(int q) {
 static void test_selfsimilar(void) {
   for (int dbar = 0; dbar < 2; dbar++)
     for (int q = 1; q <= 3; q++) {
-      tsgi_selfsim_params sp = tsgi_default_selfsim();
+      tsg_selfsim_def sp = tsg_default_selfsim();
       sp.q = q;
       tsg_model *m = NULL;
-      CHECK_OK((dbar ? tsgi_gen_dbar : tsgi_gen_tbar)(&sp, &m, NULL, 0));
+      CHECK_OK((dbar ? tsg_generate_dbar : tsg_generate_tbar)(&sp, &m, NULL, 0));
       if (!m) continue;
       int P = ipow4(q);
       CHECK(m->n_bars == P);
@@ -365,11 +365,11 @@ static void test_selfsimilar(void) {
 }
 
 static void test_grid(void) {
-  tsgi_grid_params gp = tsgi_default_grid();
+  tsg_grid_def gp = tsg_default_grid();
   gp.nx = 3;
   gp.ny = 2;
   tsg_model *m = NULL;
-  CHECK_OK(tsgi_gen_grid(&gp, &m, NULL, 0));
+  CHECK_OK(tsg_generate_grid(&gp, &m, NULL, 0));
   if (!m) return;
   int cells = 6, links = 2 * ((3 - 1) * 2 + 3 * (2 - 1));
   CHECK(m->n_nodes == 6 * cells && m->n_bars == 3 * cells && m->n_strings == 9 * cells + links);
@@ -387,7 +387,7 @@ static void test_grid(void) {
   CHECK(info.constraint_rows == 0);
   tsg_model_destroy(&m);
   gp.fix_bottom = 1;
-  CHECK_OK(tsgi_gen_grid(&gp, &m, NULL, 0));
+  CHECK_OK(tsg_generate_grid(&gp, &m, NULL, 0));
   if (m) {
     finalize_and_info(m, &info);
     CHECK(info.constraint_rows == 9 * cells);
@@ -398,15 +398,15 @@ static void test_grid(void) {
 /* ---- environment, bad parameters --------------------------------------------------- */
 
 static void test_environment(void) {
-  tsgi_prism_params p = tsgi_default_prism();
-  p.c.lift = 1.0;
-  p.c.gravity = 9.81;
-  p.c.ground = 1;
-  p.c.water = 1;
-  p.c.flow_velocity[0] = 3;
-  p.c.sim.t_end = 2;
+  tsg_prism_def p = tsg_default_prism();
+  p.common.lift = 1.0;
+  p.common.gravity = 9.81;
+  p.common.ground = 1;
+  p.common.water = 1;
+  p.common.flow_velocity[0] = 3;
+  p.common.sim.t_end = 2;
   tsg_model *m = NULL;
-  CHECK_OK(tsgi_gen_prism(&p, &m, NULL, 0));
+  CHECK_OK(tsg_generate_prism(&p, &m, NULL, 0));
   if (!m) return;
   CHECK(xyz_of(m, 1)[2] == 1.0 && xyz_of(m, 4)[2] == 1.5);
   CHECK(m->gravity[0] == 0 && m->gravity[2] == -9.81);
@@ -429,49 +429,49 @@ static void test_bad_parameters(void) {
   char err[256];
   tsg_model *m = (tsg_model *)&err; /* must come back NULL */
   tsg_status st;
-  tsgi_prism_params p = tsgi_default_prism();
+  tsg_prism_def p = tsg_default_prism();
   p.bars = 2;
-  st = tsgi_gen_prism(&p, &m, err, sizeof err);
+  st = tsg_generate_prism(&p, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  p = tsgi_default_prism();
+  p = tsg_default_prism();
   p.gamma_vertical = 2000; /* = k: rest length 0 */
-  st = tsgi_gen_prism(&p, &m, err, sizeof err);
+  st = tsg_generate_prism(&p, &m, err, sizeof err);
   expect_arg_error(st, m, err);
   CHECK(strstr(err, "rest length") != NULL);
-  p = tsgi_default_prism();
-  p.c.bar_mass = 0;
-  st = tsgi_gen_prism(&p, &m, err, sizeof err);
+  p = tsg_default_prism();
+  p.common.bar_mass = 0;
+  st = tsg_generate_prism(&p, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  p = tsgi_default_prism();
-  p.c.flow_velocity[0] = 1; /* without water */
-  st = tsgi_gen_prism(&p, &m, err, sizeof err);
+  p = tsg_default_prism();
+  p.common.flow_velocity[0] = 1; /* without water */
+  st = tsg_generate_prism(&p, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  tsgi_tower_params t = tsgi_default_tower();
+  tsg_tower_def t = tsg_default_tower();
   t.klass = 3;
-  st = tsgi_gen_tower(&t, &m, err, sizeof err);
+  st = tsg_generate_tower(&t, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  t = tsgi_default_tower();
+  t = tsg_default_tower();
   t.stages = 0;
-  st = tsgi_gen_tower(&t, &m, err, sizeof err);
+  st = tsg_generate_tower(&t, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  tsgi_icosahedron_params ip = tsgi_default_icosahedron();
+  tsg_icosahedron_def ip = tsg_default_icosahedron();
   ip.radius = 1;
   ip.bar_length = 1;
-  st = tsgi_gen_icosahedron(&ip, &m, err, sizeof err);
+  st = tsg_generate_icosahedron(&ip, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  tsgi_selfsim_params sp = tsgi_default_selfsim();
+  tsg_selfsim_def sp = tsg_default_selfsim();
   sp.q = 0;
-  st = tsgi_gen_tbar(&sp, &m, err, sizeof err);
+  st = tsg_generate_tbar(&sp, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  sp = tsgi_default_selfsim();
+  sp = tsg_default_selfsim();
   sp.angle_deg = 75;
-  st = tsgi_gen_dbar(&sp, &m, err, sizeof err);
+  st = tsg_generate_dbar(&sp, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  tsgi_grid_params gp = tsgi_default_grid();
+  tsg_grid_def gp = tsg_default_grid();
   gp.spacing = 0.4; /* < 2 r */
-  st = tsgi_gen_grid(&gp, &m, err, sizeof err);
+  st = tsg_generate_grid(&gp, &m, err, sizeof err);
   expect_arg_error(st, m, err);
-  CHECK(tsgi_gen_grid(NULL, &m, err, sizeof err) == TSG_ERR_ARG);
+  CHECK(tsg_generate_grid(NULL, &m, err, sizeof err) == TSG_ERR_ARG);
 }
 
 /* ≥ 30,000 bars in linear time (generation only: see the note in docs/generators.md
@@ -479,11 +479,11 @@ static void test_bad_parameters(void) {
 static void test_scaling(void) {
   double t[2];
   for (int r = 0; r < 2; r++) {
-    tsgi_tower_params tp = tsgi_default_tower();
+    tsg_tower_def tp = tsg_default_tower();
     tp.stages = r ? 10000 : 5000;
     tsg_model *m = NULL;
     double t0 = now();
-    CHECK_OK(tsgi_gen_tower(&tp, &m, NULL, 0));
+    CHECK_OK(tsg_generate_tower(&tp, &m, NULL, 0));
     t[r] = now() - t0;
     if (m) CHECK(m->n_bars == 3 * tp.stages);
     if (m && r) {
@@ -498,27 +498,27 @@ static void test_scaling(void) {
   MEASURE("tower 15000 bars: generate (s)", t[0]);
   MEASURE("tower 30000 bars: generate (s)", t[1]);
   CHECK(t[1] < 2.0);
-  tsgi_grid_params gp = tsgi_default_grid();
+  tsg_grid_def gp = tsg_default_grid();
   gp.nx = gp.ny = 100;
   tsg_model *m = NULL;
   double t0 = now();
-  CHECK_OK(tsgi_gen_grid(&gp, &m, NULL, 0));
+  CHECK_OK(tsg_generate_grid(&gp, &m, NULL, 0));
   double tg = now() - t0;
   MEASURE("grid 100 x 100 (30000 bars): generate (s)", tg);
   if (m) CHECK(m->n_bars == 30000 && m->n_strings == 90000 + 2 * 2 * 99 * 100);
   CHECK(tg < 2.0);
   tsg_model_destroy(&m);
-  tsgi_tower_params tp = tsgi_default_tower();
+  tsg_tower_def tp = tsg_default_tower();
   tp.klass = 2;
   tp.stages = 10000;
   t0 = now();
-  CHECK_OK(tsgi_gen_tower(&tp, &m, NULL, 0));
+  CHECK_OK(tsg_generate_tower(&tp, &m, NULL, 0));
   MEASURE("tower class 2, 30000 bars: generate (s)", now() - t0);
   tsg_model_destroy(&m);
-  tsgi_selfsim_params sp = tsgi_default_selfsim();
+  tsg_selfsim_def sp = tsg_default_selfsim();
   sp.q = 8;
   t0 = now();
-  CHECK_OK(tsgi_gen_tbar(&sp, &m, NULL, 0));
+  CHECK_OK(tsg_generate_tbar(&sp, &m, NULL, 0));
   MEASURE("T-bar q = 8 (65536 bars): generate (s)", now() - t0);
   if (m) CHECK(m->n_bars == 65536);
   tsg_model_destroy(&m);
@@ -653,8 +653,8 @@ static void test_save_keys(void) {
   tsg_model_destroy(&m);
 
   /* a plain prism: no ground, fluid, loads, velocities or constraints */
-  tsgi_prism_params p = tsgi_default_prism();
-  CHECK_OK(tsgi_gen_prism(&p, &m, NULL, 0));
+  tsg_prism_def p = tsg_default_prism();
+  CHECK_OK(tsg_generate_prism(&p, &m, NULL, 0));
   tsgi_yaml_meta meta = {"a \"quoted\" name", "line one\nline two"};
   CHECK_OK(tsgi_model_save_yaml(m, &meta, path, err, sizeof err)); /* over the old file */
   s = slurp(path);
@@ -790,9 +790,9 @@ static int same_model(const tsg_model *a, const tsg_model *b) {
 static int loader_available(void) {
   char path[512], err[512];
   tmp_path(path, sizeof path, "probe.yaml");
-  tsgi_prism_params p = tsgi_default_prism();
+  tsg_prism_def p = tsg_default_prism();
   tsg_model *m = NULL, *back = NULL;
-  if (tsgi_gen_prism(&p, &m, NULL, 0) || tsg_model_save(m, path, NULL, 0)) {
+  if (tsg_generate_prism(&p, &m, NULL, 0) || tsg_model_save(m, path, NULL, 0)) {
     tsg_model_destroy(&m);
     return 1; /* let the real test report the failure */
   }
@@ -837,24 +837,24 @@ static void test_round_trip(void) {
     round_trip(m, "feature model");
   }
   tsg_model_destroy(&m);
-  tsgi_prism_params p = tsgi_default_prism();
-  p.c.water = 1, p.c.ground = 1, p.c.gravity = 9.81, p.c.lift = 1, p.fix_bottom = 1;
-  if (!tsgi_gen_prism(&p, &m, NULL, 0)) round_trip(m, "prism");
+  tsg_prism_def p = tsg_default_prism();
+  p.common.water = 1, p.common.ground = 1, p.common.gravity = 9.81, p.common.lift = 1, p.fix_bottom = 1;
+  if (!tsg_generate_prism(&p, &m, NULL, 0)) round_trip(m, "prism");
   tsg_model_destroy(&m);
-  tsgi_tower_params t = tsgi_default_tower();
+  tsg_tower_def t = tsg_default_tower();
   t.klass = 2;
-  if (!tsgi_gen_tower(&t, &m, NULL, 0)) round_trip(m, "tower");
+  if (!tsg_generate_tower(&t, &m, NULL, 0)) round_trip(m, "tower");
   tsg_model_destroy(&m);
-  tsgi_icosahedron_params ip = tsgi_default_icosahedron();
-  if (!tsgi_gen_icosahedron(&ip, &m, NULL, 0)) round_trip(m, "icosahedron");
+  tsg_icosahedron_def ip = tsg_default_icosahedron();
+  if (!tsg_generate_icosahedron(&ip, &m, NULL, 0)) round_trip(m, "icosahedron");
   tsg_model_destroy(&m);
-  tsgi_selfsim_params sp = tsgi_default_selfsim();
-  if (!tsgi_gen_tbar(&sp, &m, NULL, 0)) round_trip(m, "tbar");
+  tsg_selfsim_def sp = tsg_default_selfsim();
+  if (!tsg_generate_tbar(&sp, &m, NULL, 0)) round_trip(m, "tbar");
   tsg_model_destroy(&m);
-  if (!tsgi_gen_dbar(&sp, &m, NULL, 0)) round_trip(m, "dbar");
+  if (!tsg_generate_dbar(&sp, &m, NULL, 0)) round_trip(m, "dbar");
   tsg_model_destroy(&m);
-  tsgi_grid_params gp = tsgi_default_grid();
-  if (!tsgi_gen_grid(&gp, &m, NULL, 0)) round_trip(m, "grid");
+  tsg_grid_def gp = tsg_default_grid();
+  if (!tsg_generate_grid(&gp, &m, NULL, 0)) round_trip(m, "grid");
   tsg_model_destroy(&m);
 }
 
