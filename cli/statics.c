@@ -490,6 +490,7 @@ static int cmd_modes(int argc, char **argv) {
   statics_args a;
   int code = parse_args(argc, argv, "modes", modes_usage, &a);
   if (code >= 0) return code;
+  code = EXIT_OK;
   if (a.json && (code = check_output("modes", a.model, a.json))) return code;
   tsg_model *m = load(a.model, &code);
   if (!m) return code;

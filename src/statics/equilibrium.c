@@ -4,6 +4,8 @@
  *
  * Newton: x ← x + α dx with J dx = −R, the step limited to a fifth of the longest bar per
  * iteration, α halved until the merit Σ (R_q/F)² + Σ (R_λ/L)² decreases (Armijo, 1e-4).
+ * A step that finds no descent switches to pseudo-transient continuation (a shift τ I on
+ * the force rows, the step of an overdamped motion), which leaves Newton again as τ → 0.
  * Converged when every generalised force is below tolerance × F and every bar length is
  * within 1e-12 L, F the force scale of the model: the largest of the constant forces, the
  * initial string tensions and the force of a 0.1 % strain of the stiffest string. */
@@ -191,9 +193,10 @@ static int converged(const solver *s, const double *R, double tol, double *res) 
   return rq <= tol * s->F && rl <= 1e-12 * s->L;
 }
 
-/* One damped Newton iteration; returns 0 ok, 1 stalled, or −status. */
-static int iterate(solver *s, int *singular) {
-  tsg_status st = tsgs_newton_step(s->w, s->x, s->R, s->dx, singular);
+/* One damped Newton iteration with shift tau (0: plain Newton); returns 0 ok, 1 stalled,
+   or −status. */
+static int iterate(solver *s, double tau, int *singular) {
+  tsg_status st = tsgs_newton_step(s->w, s->x, s->R, tau, s->dx, singular);
   if (st) return -(int)st;
   double big = 0;
   for (int i = 0; i < s->nr; i++)
@@ -211,6 +214,44 @@ static int iterate(solver *s, int *singular) {
     }
   }
   return 1;
+}
+
+/* One pseudo-transient continuation step with shift tau: taken without a line search (the
+   shift keeps it short), limited to a fifth of the longest bar. */
+static int ptc_step(solver *s, double tau, int *singular) {
+  tsg_status st = tsgs_newton_step(s->w, s->x, s->R, tau, s->dx, singular);
+  if (st) return -(int)st;
+  double big = 0;
+  for (int i = 0; i < s->nr; i++)
+    big = fmax(big, fabs(s->dx[i]));
+  double limit = 0.2 * s->L, alpha = big > limit ? limit / big : 1.0;
+  for (int i = 0; i < s->N; i++)
+    s->x[i] += alpha * s->dx[i];
+  tsgs_newton_residual(s->w, s->x, s->R, NULL);
+  return isfinite(merit(s, s->R)) ? 0 : 1;
+}
+
+/* Newton's iteration, falling back to pseudo-transient continuation when a step finds no
+   descent (a singular or indefinite tangent: slack strings, a start far from the
+   equilibrium): the shift τ starts where the step R/τ is a tenth of the longest bar and
+   follows the residual (switched evolution relaxation, τ ← τ |R_new|/|R_old|); plain Newton
+   resumes when τ falls below 1e-8 F/L. */
+static int iterate_ptc(solver *s, double *tau, int *singular) {
+  const double k0 = s->F / s->L;
+  if (*tau == 0) {
+    int rc = iterate(s, 0.0, singular);
+    if (rc <= 0) return rc;
+    double rq = 0;
+    for (int i = 0; i < s->nr; i++)
+      rq = fmax(rq, fabs(s->R[i]));
+    *tau = fmax(rq / (0.1 * s->L), 1e-6 * k0);
+  }
+  double before = sqrt(merit(s, s->R));
+  int sing = 0, rc = ptc_step(s, *tau, &sing);
+  if (rc) return rc;
+  *tau *= fmin(sqrt(merit(s, s->R)) / before, 10.0);
+  if (*tau < 1e-8 * k0) *tau = 0;
+  return 0;
 }
 
 /* Why Newton failed, at the last state n. */
@@ -281,8 +322,9 @@ static tsg_status newton_solve(const tsg_model *m, const tsg_equilibrium_options
     initial_lambda(s.w, m, s.x);
     s.F = force_scale(m, m->s_l0, m->n0);
     tsgs_newton_residual(s.w, s.x, s.R, NULL);
+    double tau = 0;
     for (; !(done = converged(&s, s.R, o->tolerance, &res)) && it < o->max_iterations; it++) {
-      int rc = iterate(&s, &singular);
+      int rc = iterate_ptc(&s, &tau, &singular);
       if (rc < 0) st = (tsg_status)(-rc);
       if (rc) {
         stalled = rc > 0;

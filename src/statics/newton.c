@@ -13,7 +13,8 @@
  * and the ground (−kg on z below it), by central differences per bar for the fluid. It is
  * factorised by KLU; a singular matrix (a mechanism, a free rigid-body motion) falls back
  * to a dense minimum-norm least-squares solve (LAPACK dgelsd), which leaves the unloaded
- * zero-stiffness directions alone. */
+ * zero-stiffness directions alone. A shift τ > 0 subtracts τ I from the force block
+ * (pseudo-transient continuation: the step of an overdamped motion with drag τ). */
 #include <klu.h>
 #include <lapacke.h>
 #include <math.h>
@@ -257,9 +258,11 @@ static tsg_status dense_step(tsgs_newton *w, const double *R, double *dx) {
   return st;
 }
 
-tsg_status tsgs_newton_step(tsgs_newton *w, const double *x, const double *R, double *dx,
-                            int *singular) {
+tsg_status tsgs_newton_step(tsgs_newton *w, const double *x, const double *R, double shift,
+                            double *dx, int *singular) {
   assemble(w, x);
+  for (int k = 0; shift > 0 && k < w->nr; k++)
+    push(w, k, k, -shift);
   to_csc(w);
   *singular = 0;
   klu_common c;

@@ -71,10 +71,11 @@ void tsgs_newton_destroy(tsgs_newton **w);
 /// Residual R(x) (nr + nb): generalised forces P⊥ᵀ(f + Gᵀλ) and bar-length errors
 /// (‖b‖² − L²)/(2L); fills the full coordinates n (6 nb) if not NULL.
 void tsgs_newton_residual(tsgs_newton *w, const double *x, double *R, double *n);
-/// Solve J(x) dx = −R (sparse KLU; a dense minimum-norm least-squares solve when J is
-/// singular). *singular is set when J was singular. Returns TSG_ERR_NOMEM/TOO_LARGE.
-tsg_status tsgs_newton_step(tsgs_newton *w, const double *x, const double *R, double *dx,
-                            int *singular);
+/// Solve (J(x) − shift I_q) dx = −R (sparse KLU; a dense minimum-norm least-squares solve
+/// when singular; the shift, N/m, acts on the force rows only). *singular is set when the
+/// matrix was singular. Returns TSG_ERR_NOMEM/TOO_LARGE.
+tsg_status tsgs_newton_step(tsgs_newton *w, const double *x, const double *R, double shift,
+                            double *dx, int *singular);
 
 /// Member tensions t (members; bars: tension, so −compression) balancing the external
 /// forces at n in least squares, closest to t0 (NULL: 0) with bar weight 1e-3; returns

@@ -77,6 +77,32 @@ static void test_lever(void) {
   tsg_model_destroy(&m);
 }
 
+/* Started horizontal with the string slack (the tangent is singular there: gravity has no
+   stiffness on a horizontal pendulum): pseudo-transient continuation brings the bar down
+   until the string holds it at the lever-law angle below the horizontal. */
+static void test_lever_slack_start(void) {
+  const double l = 1, h = 0.5, mb = 1, k = 100, l0 = 1.2;
+  tsg_model *m = lever(l, h, mb, k, l0, 0);
+  CHECK(m != NULL);
+  if (!m) return;
+  tsg_equilibrium_result r;
+  char err[512] = "";
+  CHECK_OK(tsg_equilibrium(m, NULL, &r, err, sizeof err));
+  if (err[0]) fprintf(stderr, "%s\n", err);
+  double ls = l0 / (1 - mb * G / (2 * h * k));
+  double st = (l * l + h * h - ls * ls) / (2 * l * h), ct = sqrt(1 - st * st);
+  CHECK(st < 0);
+  CHECK_NEAR(r.xyz[3], l * ct, 1e-9);
+  CHECK_NEAR(r.xyz[5], l * st, 1e-9);
+  CHECK(r.slack == 0);
+  MEASURE("lever from slack start: angle (deg)",
+          atan2(r.xyz[5], r.xyz[3]) * 180 / 3.14159265358979);
+  MEASURE("lever from slack start: error (m)", hypot(r.xyz[3] - l * ct, r.xyz[5] - l * st));
+  MEASURE("lever from slack start: iterations", r.iterations);
+  tsg_equilibrium_result_free(&r);
+  tsg_model_destroy(&m);
+}
+
 /* The string from the tip to a post BELOW the hinge cannot hold the bar up: it would have
    to push. */
 static void test_string_pushes(void) {
@@ -165,6 +191,7 @@ static void test_ex1_vs_dynamics(void) {
 
 int main(void) {
   RUN(test_lever);
+  RUN(test_lever_slack_start);
   RUN(test_string_pushes);
   RUN(test_free_fall);
   RUN(test_ex1_vs_dynamics);
