@@ -5,6 +5,7 @@
 #   bash bench/run.sh BUILD_DIR
 #
 # Environment: TSG_BENCH_MACHINE names the machine (default: arch-cores-cpu model),
+# TSG_BENCH_COMMIT the commit measured (default: git rev-parse of the source tree),
 # TSG_BENCH_QUICK=1 runs the small sizes only (a smoke test, nothing recorded).
 # Heavy runs go one at a time: the machine may have only two cores.
 set -euo pipefail
@@ -23,7 +24,8 @@ CSV=$OUT/$MACHINE.csv
 MD=$OUT/$MACHINE.md
 if [ "$QUICK" = 1 ]; then SIZES="3 30 99 300"; else SIZES="3 30 99 300 999 3000 9999 30000"; fi
 
-echo "bench: machine $MACHINE ($cpu, $(nproc) cores); load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+LOAD0=$(cut -d' ' -f1-3 /proc/loadavg)
+echo "bench: machine $MACHINE ($cpu, $(nproc) cores); load average at start: $LOAD0"
 start=$(date +%s)
 
 # ---- 1. cost against size --------------------------------------------------------------
@@ -95,7 +97,7 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
   echo "# tsgflow benchmarks on $MACHINE"
   echo
   echo "$cpu, $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo); $(date -u +%Y-%m-%d);"
-  echo "commit $(git -C "$SRC" rev-parse --short HEAD 2>/dev/null || echo unknown); load average before the run: see above;"
+  echo "commit ${TSG_BENCH_COMMIT:-$(git -C "$SRC" rev-parse --short HEAD 2>/dev/null || echo unknown)}; load average at the start: $LOAD0;"
   echo "written by \`make bench\` (bench/run.sh). Times: rhs = median CPU time of one tsgi_dyn_eval();"
   echo "sim = tsg_sim_advance, dp45, rtol 1e-6, atol 1e-8, per simulated second (CPU and wall),"
   echo "measured over [0.01 s, 0.01 s + T] and scaled by 1/T; memory = peak RSS of the process."

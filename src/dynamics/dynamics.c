@@ -63,7 +63,7 @@ struct tsgi_dyn {
   const double *l0; /* string rest lengths (the model's, or an actuated copy) */
   tsg_solver solver;
   int nb, nc, nr, np;
-  double *inv_mb, *inv_mt;                        /* per bar: 1/mb and 1/(mb + mA) */
+  double *inv_mb, *inv_mt, *mb12, *mA12;          /* per bar: 1/mb, 1/(mb + mA), mb/12, mA/12 */
   double *b, *bd, *inv_l2, *omega;                /* geometry of the evaluation, per bar */
   double *f, *tau, *fR, *Fr, *Fb, *acc, *fc, *tc; /* stage outputs */
   tsgi_power power;
@@ -110,10 +110,10 @@ double tsgi_dyn_rcond(const tsgi_dyn *d) {
 void tsgi_dyn_destroy(tsgi_dyn **pd) {
   if (!pd || !*pd) return;
   tsgi_dyn *d = *pd;
-  double *bufs[] = {d->inv_mb, d->inv_mt, d->b,     d->bd,     d->inv_l2, d->omega,
-                    d->f,      d->tau,    d->fR,    d->Fr,     d->Fb,     d->acc,
-                    d->fc,     d->tc,     d->dn.A,  d->dn.AF,  d->dn.phi, d->dn.x,
-                    d->dn.Rs,  d->dn.Cs,  d->dn.Pi, d->dn.work};
+  double *bufs[] = {d->inv_mb, d->mb12,  d->mA12,  d->inv_mt, d->b,     d->bd,
+                    d->inv_l2, d->omega, d->f,     d->tau,    d->fR,    d->Fr,
+                    d->Fb,     d->acc,   d->fc,    d->tc,     d->dn.A,  d->dn.AF,
+                    d->dn.phi, d->dn.x,  d->dn.Rs, d->dn.Cs,  d->dn.Pi, d->dn.work};
   for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++)
     free(bufs[k]);
   free(d->bar_row_start);
@@ -339,22 +339,24 @@ static tsg_status build_dense(tsgi_dyn *d) {
   return TSG_OK;
 }
 
-/* Per-bar buffers and the constants 1/mb, 1/(mb + mA). */
+/* Per-bar buffers and the constants 1/mb, 1/(mb + mA), mb/12, mA/12. */
 static tsg_status alloc_bars(tsgi_dyn *d) {
   const size_t nc = (size_t)d->nc, n3 = 3 * (size_t)d->nb, nb = (size_t)d->nb + 1;
   double **six[] = {&d->f, &d->acc, &d->fc};
   double **three[] = {&d->b, &d->bd, &d->omega, &d->tau, &d->fR, &d->Fr, &d->Fb};
-  double **one[] = {&d->inv_mb, &d->inv_mt, &d->inv_l2};
-  for (size_t k = 0; k < 3; k++)
+  double **one[] = {&d->inv_mb, &d->inv_mt, &d->mb12, &d->mA12, &d->inv_l2};
+  for (size_t k = 0; k < sizeof six / sizeof six[0]; k++)
     if (!(*six[k] = calloc(nc + 1, sizeof(double)))) return TSG_ERR_NOMEM;
-  for (size_t k = 0; k < 7; k++)
+  for (size_t k = 0; k < sizeof three / sizeof three[0]; k++)
     if (!(*three[k] = calloc(n3 + 1, sizeof(double)))) return TSG_ERR_NOMEM;
-  for (size_t k = 0; k < 3; k++)
+  for (size_t k = 0; k < sizeof one / sizeof one[0]; k++)
     if (!(*one[k] = calloc(nb, sizeof(double)))) return TSG_ERR_NOMEM;
   if (!(d->tc = calloc((size_t)d->np + 1, sizeof(double)))) return TSG_ERR_NOMEM;
   for (int i = 0; i < d->nb; i++) {
     d->inv_mb[i] = 1.0 / d->m->mb[i];
     d->inv_mt[i] = 1.0 / (d->m->mb[i] + d->m->mA[i]);
+    d->mb12[i] = d->m->mb[i] / 12.0;
+    d->mA12[i] = d->m->mA[i] / 12.0;
   }
   return TSG_OK;
 }
@@ -498,7 +500,7 @@ static void stage_bar_rhs(tsgi_dyn *d) {
     v3_sub(f2, f1, df);
     v3_perp(b, il2, df, Fb);
     v3_scale(Fb, 0.5, Fb);
-    v3_axpy(-(m->mb[i] / 12.0) * v3_dot(bd, bd) * il2, b, Fb);
+    v3_axpy(-d->mb12[i] * v3_dot(bd, bd) * il2, b, Fb);
     v3_cross(b, d->tau + 3 * i, bxt);
     v3_axpy(-il2, bxt, Fb); /* eq. 37 */
     bar_accel(d, i, Fr, Fb, d->acc + 6 * i);
@@ -684,7 +686,7 @@ static void stage_added_mass_power(tsgi_dyn *d, const double *nd) {
     double t1[3], t2[3];
     v3_cross(b, bdd, t1);
     v3_cross(b, bd, t2);
-    p -= (m->mA[i] / 12.0) * il2 * v3_dot(t1, t2);
+    p -= d->mA12[i] * il2 * v3_dot(t1, t2);
   }
   d->power.fluid += p;
 }
