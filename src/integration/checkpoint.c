@@ -194,7 +194,10 @@ static void write_text(tsg_sim *s, buf *b) {
   for (int i = 0; i < l.n; i++)
     bprintf(b, "fp %s %016" PRIx64 "\n", l.name[i], l.hash[i]);
   bprintf(b, "ny %d\nt %a\n", s->ny, s->t);
-  bprintf(b, "counts %ld %ld %ld %ld\n", s->steps, s->rhs_evals, s->failed, s->fixed_steps);
+  tsg_stats st;
+  tsg_sim_get_stats(s, &st); /* the integrator's counters, up to date */
+  bprintf(b, "counts %ld %ld %ld %ld %ld\n", st.steps, s->rhs_evals, st.failed_steps,
+          s->fixed_steps, s->events);
   bprintf(b, "errors %a %a %a\nroot %d\n", s->max_bar_err, s->max_con_err, s->first_contact,
           s->root_active);
   bprintf(b, "l0 %d\n", s->m->ns);
@@ -272,7 +275,6 @@ tsg_status tsg_sim_save(tsg_sim *s, const char *path) {
   if (s->busy) return TSG_ERR_STATE;
   buf b = {malloc(4096), 0, 4096, 0};
   if (!b.p) return TSG_ERR_NOMEM;
-  tsg_sim_get_stats(s, &(tsg_stats){0}); /* counters up to date */
   write_text(s, &b);
   tsg_status st = b.bad ? TSG_ERR_NOMEM : save_file(s, path, &b);
   free(b.p);
@@ -358,7 +360,7 @@ static int read_doubles_line(reader *r, const char *key, double *v, int n) {
 /* What a checkpoint holds, parsed and validated before the simulation is touched. */
 typedef struct {
   double t, errs[3];
-  long counts[4], root;
+  long counts[5], root;
   double *l0, *y;
 } ckpt;
 
@@ -393,7 +395,8 @@ static int parse_body(reader *r, const tsg_sim *s, ckpt *c) {
   if (read_double(r, "t", &c->t)) return -1;
   if (!(c->t >= 0 && c->t <= s->o.t_end * (1 + 1e-12)))
     return bad(r, "the time is outside the run [0, t_end]");
-  if (read_longs(r, "counts", c->counts, 4)) return -1;
+  if (read_longs(r, "counts", c->counts, 5)) return -1;
+  if (c->counts[3] > c->counts[0]) return bad(r, "more fixed steps than steps");
   if (read_doubles_line(r, "errors", c->errs, 3)) return -1;
   if (!(c->errs[0] >= 0 && c->errs[1] >= 0)) return bad(r, "a recorded drift is negative");
   if (!(c->errs[2] == -1 || (c->errs[2] >= 0 && c->errs[2] <= c->t)))
@@ -482,6 +485,7 @@ static void apply(tsg_sim *s, const ckpt *c) {
   N_VScale(1.0, s->y, s->yout);
   s->rhs_evals = c->counts[1];
   s->fixed_steps = c->counts[3];
+  s->events = c->counts[4];
   s->max_bar_err = c->errs[0];
   s->max_con_err = c->errs[1];
   s->first_contact = c->errs[2];
@@ -533,7 +537,8 @@ tsg_status tsg_sim_restore(tsg_sim *s, const char *path) {
   free(c.y);
   tsgi_sim_set_output(s, s->t);
   tsg_status st = tsgi_sim_restart(s, s->t);
-  s->steps_base = s->steps = c.counts[0]; /* the fresh integrator counts from zero */
+  s->steps = c.counts[0]; /* the fresh integrator counts from zero; steps include fixed ones */
+  s->steps_base = c.counts[0] - c.counts[3];
   s->failed_base = s->failed = c.counts[2];
   return st;
 }

@@ -186,6 +186,10 @@ static void damaged_checkpoints_change_nothing(void) {
   CHECK_OK(tsg_sim_save(s, "contracts.ckpt"));
   CHECK_OK(tsg_sim_restore(g, "contracts.ckpt"));
   CHECK(tsg_sim_time(g) == tsg_sim_time(s));
+  tsg_stats sa, sb;
+  tsg_sim_get_stats(s, &sa);
+  tsg_sim_get_stats(g, &sb);
+  CHECK(sa.steps == sb.steps && sa.rhs_evals == sb.rhs_evals && sa.events == sb.events);
   tsg_sim_destroy(&g);
   tsg_sim_get_state(r, x1, NULL);
   CHECK(memcmp(x0, x1, sizeof x0) == 0 && tsg_sim_time(r) == 0.03);
@@ -193,6 +197,37 @@ static void damaged_checkpoints_change_nothing(void) {
   remove("contracts.ckpt");
   tsg_sim_destroy(&s);
   tsg_sim_destroy(&r);
+  tsg_model_destroy(&m);
+}
+
+/* A fixed-step run saved and resumed continues bit for bit, with the same counters. */
+static void fixed_step_resume(void) {
+  tsg_model *m = load(PRISM);
+  tsg_sim_options o;
+  tsg_model_sim_options(m, &o);
+  o.method = TSG_METHOD_RK4;
+  o.fixed_step = 1e-3;
+  tsg_sim *a = sim_of(m, &o), *b = sim_of(m, &o);
+  for (int k = 0; k < 30; k++)
+    CHECK_OK(tsg_sim_step(a, 1e-3));
+  CHECK_OK(tsg_sim_save(a, "contracts.ckpt"));
+  CHECK_OK(tsg_sim_restore(b, "contracts.ckpt"));
+  for (int k = 0; k < 30; k++) {
+    CHECK_OK(tsg_sim_step(a, 1e-3));
+    CHECK_OK(tsg_sim_step(b, 1e-3));
+  }
+  double xa[18], xb[18];
+  tsg_sim_get_state(a, xa, NULL);
+  tsg_sim_get_state(b, xb, NULL);
+  CHECK(memcmp(xa, xb, sizeof xa) == 0);
+  tsg_stats sa, sb;
+  tsg_sim_get_stats(a, &sa);
+  tsg_sim_get_stats(b, &sb);
+  CHECK(sa.steps == 60 && sb.steps == 60 && sa.rhs_evals == sb.rhs_evals);
+  CHECK_NEAR(tsg_sim_time(a), 0.06, 1e-15);
+  remove("contracts.ckpt");
+  tsg_sim_destroy(&a);
+  tsg_sim_destroy(&b);
   tsg_model_destroy(&m);
 }
 
@@ -402,6 +437,7 @@ int main(void) {
   RUN(fingerprint_covers_the_options);
   RUN(damaged_checkpoints_change_nothing);
   RUN(damaged_lines_are_named);
+  RUN(fixed_step_resume);
   RUN(save_refuses_non_regular_files);
   RUN(set_state_refuses_stretching_velocities);
   RUN(rest_lengths_cost_no_allocation);
