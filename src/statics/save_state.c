@@ -24,8 +24,8 @@ static tsg_status save_copy(const tsg_model *m, const double *xyz, const double 
     goto done;
   }
   memcpy(nodes, xyz ? xyz : m->node_xyz, sizeof(double) * 3 * (size_t)m->n_nodes);
-  memcpy(strings, m->strings, sizeof(tsg_string_def) * (size_t)m->n_strings);
-  memcpy(cons, m->cons, sizeof(tsg_constraint_def) * (size_t)m->n_cons);
+  if (m->n_strings) memcpy(strings, m->strings, sizeof(tsg_string_def) * (size_t)m->n_strings);
+  if (m->n_cons) memcpy(cons, m->cons, sizeof(tsg_constraint_def) * (size_t)m->n_cons);
   for (int s = 0; values && s < m->n_strings; s++) {
     strings[s].rest_kind = kind;
     strings[s].rest_value = values[s];
