@@ -43,12 +43,28 @@ static tsg_status reentered(tsg_sim *s, const char *fn) {
   return TSG_ERR_STATE;
 }
 
-/* Integrator messages go into the simulation's error text, never to stderr. */
+/* Integrator messages go into the simulation's error text, never to stderr. SUNDIALS 7
+ * removed the per-integrator handlers (ERKStepSetErrHandlerFn, CVodeSetErrHandlerFn): its
+ * handler belongs to the context instead, replacing the default one that prints
+ * (SUNContext_ClearErrHandlers + SUNContext_PushErrHandler in tsg_sim_create). */
+#if SUNDIALS_VERSION_MAJOR >= 7
+static void err_handler(int line, const char *func, const char *file, const char *msg,
+                        SUNErrCode code, void *data, SUNContext ctx) {
+  tsg_sim *s = data;
+  (void)line, (void)file, (void)code, (void)ctx;
+  snprintf(s->solver_msg, sizeof s->solver_msg, "%s (%s)", msg, func);
+}
+#define TSG_SET_ERR_HANDLER(set_fn, mem, s) 0 /* the context's handler */
+#define TSG_SUN_COMM_NULL SUN_COMM_NULL
+#else
 static void err_handler(int code, const char *module, const char *function, char *msg, void *data) {
   tsg_sim *s = data;
   (void)code;
   snprintf(s->solver_msg, sizeof s->solver_msg, "%s (%s, %s)", msg, function, module);
 }
+#define TSG_SET_ERR_HANDLER(set_fn, mem, s) set_fn(mem, err_handler, s)
+#define TSG_SUN_COMM_NULL NULL
+#endif
 
 /* Bar-end values → file nodes (the first bar end of each; pinned ends coincide). */
 static void to_file_nodes(const tsg_model *m, const double *full, double *out) {
@@ -144,13 +160,50 @@ static void fill_atol(const tsg_sim *s, N_Vector atol) {
     a[k] = k < 2 * s->m->nr ? s->o.atol : s->o.atol * fscale;
 }
 
+/* Verner 6(5) as ARKODE_VERNER_8_5_6 plus a ninth stage (c = 1/2, zero weights).
+ * ARKODE 5.4 (SUNDIALS 6.4) takes the 8-stage table for first-same-as-last because its
+ * last node is c = 1 (7 right-hand sides per step, measured) and reuses that stage as
+ * f(t_new, y_new), which it is not: the method then converges at order 3 (fixed steps on
+ * a nonlinear oscillator: error ratio 8 per halving; ~4e-4 at h = 0.2 where dp45 has
+ * 1e-6). With a last stage that is not at c = 1 it converges at order 6 (ratio 64),
+ * at 9 right-hand sides per step instead of 8. Harmless where ARKODE is right. */
+static ARKodeButcherTable verner65_table(void) {
+  ARKodeButcherTable v = ARKodeButcherTable_LoadERK(ARKODE_VERNER_8_5_6);
+  if (!v) return NULL;
+  const int s = v->stages + 1;
+  ARKodeButcherTable b = ARKodeButcherTable_Alloc(s, SUNTRUE);
+  if (b) {
+    b->q = v->q;
+    b->p = v->p;
+    for (int i = 0; i < s - 1; i++) {
+      for (int j = 0; j < s - 1; j++)
+        b->A[i][j] = v->A[i][j];
+      b->c[i] = v->c[i];
+      b->b[i] = v->b[i];
+      b->d[i] = v->d[i];
+    }
+    b->A[s - 1][0] = 0.5;
+    b->c[s - 1] = 0.5;
+    b->b[s - 1] = b->d[s - 1] = 0.0;
+  }
+  ARKodeButcherTable_Free(v);
+  return b;
+}
+
+static int erk_set_table(tsg_sim *s) {
+  if (s->o.method == TSG_METHOD_VERNER65) {
+    ARKodeButcherTable b = verner65_table();
+    int flag = b ? ERKStepSetTable(s->mem, b) : -1;
+    ARKodeButcherTable_Free(b);
+    return flag;
+  }
+  return ERKStepSetTableNum(s->mem, ARKODE_DORMAND_PRINCE_7_4_5);
+}
+
 static int erk_init(tsg_sim *s, double t0, N_Vector atol) {
   s->mem = ERKStepCreate(tsgi_sim_rhs, t0, s->y, s->ctx);
   if (!s->mem) return -1;
-  ARKODE_ERKTableID tab = s->o.method == TSG_METHOD_VERNER65     ? ARKODE_VERNER_8_5_6
-                          : s->o.method == TSG_METHOD_FEHLBERG78 ? ARKODE_FEHLBERG_13_7_8
-                                                                 : ARKODE_DORMAND_PRINCE_7_4_5;
-  int flag = ERKStepSetErrHandlerFn(s->mem, err_handler, s);
+  int flag = TSG_SET_ERR_HANDLER(ERKStepSetErrHandlerFn, s->mem, s);
   flag |= ERKStepSetUserData(s->mem, s);
   flag |= ERKStepSetTableNum(s->mem, tab);
   flag |= ERKStepSVtolerances(s->mem, s->o.rtol, atol);
@@ -166,7 +219,7 @@ static int erk_init(tsg_sim *s, double t0, N_Vector atol) {
 static int bdf_init(tsg_sim *s, double t0, N_Vector atol) {
   s->mem = CVodeCreate(CV_BDF, s->ctx);
   if (!s->mem) return -1;
-  int flag = CVodeSetErrHandlerFn(s->mem, err_handler, s);
+  int flag = TSG_SET_ERR_HANDLER(CVodeSetErrHandlerFn, s->mem, s);
   flag |= CVodeInit(s->mem, tsgi_sim_rhs, t0, s->y);
   flag |= CVodeSetUserData(s->mem, s);
   flag |= CVodeSVtolerances(s->mem, s->o.rtol, atol);
@@ -531,7 +584,12 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   tsg_status st = check_bdf_size(s);
   if (!st) st = alloc_arrays(s);
   if (!st) st = create_dynamics(s);
-  if (!st && SUNContext_Create(NULL, &s->ctx)) st = TSG_ERR_NOMEM;
+  if (!st && SUNContext_Create(TSG_SUN_COMM_NULL, &s->ctx)) st = TSG_ERR_NOMEM;
+#if SUNDIALS_VERSION_MAJOR >= 7
+  if (!st &&
+      (SUNContext_ClearErrHandlers(s->ctx) || SUNContext_PushErrHandler(s->ctx, err_handler, s)))
+    st = TSG_ERR_NOMEM;
+#endif
   if (!st) {
     s->y = N_VNew_Serial(s->ny, s->ctx);
     s->yout = N_VNew_Serial(s->ny, s->ctx);
