@@ -634,8 +634,9 @@ TSG_API tsg_status tsg_sim_set_rest_lengths(tsg_sim *sim, const double *rest_len
 /// @return TSG_OK; TSG_ERR_ARG; TSG_ERR_STATE.
 TSG_API tsg_status tsg_sim_get_rest_lengths(const tsg_sim *sim, double *rest_lengths);
 /// Request the simulation to stop at its next step (safe from a signal handler or
-/// another thread): the current or next tsg_sim_advance() returns TSG_ERR_INTERRUPTED
-/// with a consistent state.
+/// another thread: a lock-free atomic flag): the current or next tsg_sim_advance() (or
+/// tsg_sim_step()) returns TSG_ERR_INTERRUPTED with a consistent state; the request is
+/// consumed then, so a later advance goes on.
 TSG_API void tsg_sim_interrupt(tsg_sim *sim);
 
 #ifdef __cplusplus

@@ -492,7 +492,7 @@ static void apply(tsg_sim *s, const ckpt *c) {
   s->failed_status = TSG_OK;
   s->rhs_status = TSG_OK;
   s->ctrl_status = 0;
-  s->interrupt = 0;
+  atomic_store(&s->interrupt, 0);
   s->project_pending = 0;
   s->root_active = (int)c->root;
 }

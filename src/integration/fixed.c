@@ -104,7 +104,7 @@ tsg_status tsgi_fixed_advance(tsg_sim *s, double t) {
   long n = (long)nsteps;
   double t0 = s->tn, h = span / (double)n;
   for (long k = 1; k <= n; k++) {
-    if (s->interrupt) {
+    if (atomic_exchange(&s->interrupt, 0)) { /* reported once; advancing may go on */
       tsgi_sim_fail(s, "interrupted at t = %.9g s", s->tn);
       return TSG_ERR_INTERRUPTED;
     }

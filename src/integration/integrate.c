@@ -14,6 +14,8 @@
  */
 #include "integration/integrate_impl.h"
 
+#include "fluid/fluid.h" /* tsgi_fluid_kinetic_energy (fluid books) */
+
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <math.h>
@@ -135,13 +137,13 @@ int tsgi_sim_rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
   yd[2 * nr + 1] = p.fluid;
   yd[2 * nr + 2] = p.ground;
   yd[2 * nr + 3] = p.friction;
+  yd[2 * nr + 4] = p.fluid_dissipation; /* fluid books (H4, issue #10 §6) */
   tsgi_dense_capture(s, t, y, yd);
   return 0;
 }
 
 static int is_erk(const tsg_sim *s) {
-  return s->o.method == TSG_METHOD_DP45 || s->o.method == TSG_METHOD_VERNER65 ||
-         s->o.method == TSG_METHOD_FEHLBERG78;
+  return s->o.method == TSG_METHOD_DP45 || s->o.method == TSG_METHOD_VERNER65;
 }
 
 static int is_bdf(const tsg_sim *s) {
@@ -205,7 +207,7 @@ static int erk_init(tsg_sim *s, double t0, N_Vector atol) {
   if (!s->mem) return -1;
   int flag = TSG_SET_ERR_HANDLER(ERKStepSetErrHandlerFn, s->mem, s);
   flag |= ERKStepSetUserData(s->mem, s);
-  flag |= ERKStepSetTableNum(s->mem, tab);
+  flag |= erk_set_table(s);
   flag |= ERKStepSVtolerances(s->mem, s->o.rtol, atol);
   flag |= ERKStepSetMaxNumSteps(s->mem, s->o.max_steps);
   if (s->o.min_step > 0) flag |= ERKStepSetMinStep(s->mem, s->o.min_step);
@@ -679,7 +681,7 @@ static tsg_status adaptive_steps(tsg_sim *s, double t) {
                     s->o.max_steps, t);
       return TSG_ERR_SOLVER;
     }
-    if (s->interrupt) {
+    if (atomic_exchange(&s->interrupt, 0)) { /* reported once; advancing may go on */
       tsgi_sim_fail(s, "interrupted at t = %.9g s", s->tn);
       return TSG_ERR_INTERRUPTED;
     }
@@ -811,7 +813,7 @@ const char *tsg_sim_error(const tsg_sim *s) {
 }
 
 void tsg_sim_interrupt(tsg_sim *s) {
-  if (s) s->interrupt = 1;
+  if (s) atomic_store(&s->interrupt, 1); /* lock-free: async-signal-safe */
 }
 
 tsg_status tsg_sim_get_state(const tsg_sim *s, double *xyz, double *vel) {
@@ -880,6 +882,10 @@ tsg_status tsg_sim_get_energy(const tsg_sim *s, tsg_energy *e) {
   e->work_fluid = y[1];
   e->work_ground = y[2];
   e->work_friction = y[3];
+  /* fluid books (H4, issue #10 §6): drag dissipation integrated, the rest by difference */
+  e->work_fluid_dissipation = y[4];
+  e->work_fluid_exchange = y[1] - y[4];
+  e->fluid_kinetic = tsgi_fluid_kinetic_energy(m, s->t, s->n_out, s->nd_out);
   return TSG_OK;
 }
 

@@ -4,7 +4,7 @@
 #ifndef TSG_INTEGRATE_IMPL_H
 #define TSG_INTEGRATE_IMPL_H
 
-#include <signal.h>
+#include <stdatomic.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
@@ -13,7 +13,7 @@
 #include "dynamics/dynamics.h"
 #include "model/model_impl.h"
 
-#define NAUDIT 4     /* accumulated works at the end of the state */
+#define NAUDIT 5     /* accumulated works at the end of the state */
 #define TSGI_RING 16 /* right-hand sides remembered for the dense output */
 
 /* Dense output of dp45 from its own stages (Dormand-Prince continuous extension). */
@@ -72,7 +72,7 @@ struct tsg_sim {
   double bad_time; /* when */
   tsg_status failed_status;
   tsgi_dense dense;
-  volatile sig_atomic_t interrupt;
+  atomic_int interrupt; /* set by tsg_sim_interrupt (any thread, a signal handler) */
   char err[512];
   char solver_msg[384];
 };

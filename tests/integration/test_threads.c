@@ -5,6 +5,7 @@
  * integration_test_threads_tsan), which fails on any data race. */
 #include <pthread.h>
 #include <string.h>
+#include <time.h>
 
 #include "tsg_test.h"
 #include "tsgflow.h"
@@ -59,7 +60,35 @@ static void two_threads_match_serial(void) {
   tsg_model_destroy(&m);
 }
 
+static void *interrupter(void *arg) {
+  struct timespec ts = {0, 2000000};
+  nanosleep(&ts, NULL);
+  tsg_sim_interrupt(arg);
+  return NULL;
+}
+
+/* tsg_sim_interrupt() from another thread: the advance stops (or had finished), the state
+ * stays consistent and advancing goes on afterwards. */
+static void interrupt_from_another_thread(void) {
+  tsg_model *m = NULL;
+  char err[512];
+  CHECK_OK(tsg_model_load(TSG_SOURCE_DIR "/tests/cli/data/prism_water.yaml", &m, err, sizeof err));
+  tsg_sim *s = NULL;
+  if (m) CHECK_OK(tsg_sim_create(m, NULL, &s, err, sizeof err));
+  if (!s) return;
+  pthread_t th;
+  CHECK(pthread_create(&th, NULL, interrupter, s) == 0);
+  tsg_status st = tsg_sim_advance(s, 20.0);
+  pthread_join(th, NULL);
+  CHECK(st == TSG_OK || st == TSG_ERR_INTERRUPTED);
+  CHECK_OK(tsg_sim_advance(s, 20.0)); /* the request was consumed */
+  CHECK(tsg_sim_time(s) == 20.0);
+  tsg_sim_destroy(&s);
+  tsg_model_destroy(&m);
+}
+
 int main(void) {
   RUN(two_threads_match_serial);
+  RUN(interrupt_from_another_thread);
   return TSG_TEST_DONE();
 }
