@@ -2,6 +2,7 @@
  * strings slackening on impact) run by every adaptive method at rtol 1e-6 ... 1e-12:
  * no step-floor failure, switches located, and the error against a tight reference
  * falls with the tolerance. */
+#include <math.h>
 #include <string.h>
 
 #include "tsg_test.h"
@@ -10,25 +11,62 @@
 #define T_END 0.6
 #define NN 12
 
+/* The 6-bar expanded octahedron ("icosahedron"): bars of 1 m in three orthogonal
+ * parallel pairs 0.5 m apart, the 24 strings between the nearest nodes of different
+ * pairs (k 500 N/m, µ 0.05 N·s/m, force density 20 N/m), 5 cm above a clamped ground
+ * (3000 N/m, 3 N·s/m), gravity 9.81 m/s². Built with the model API only. */
 static tsg_model *thrown_icosahedron(void) {
-  tsg_icosahedron_def d = tsg_default_icosahedron();
-  d.common.lift = 0.05;
-  d.common.gravity = 9.81;
-  d.common.ground = 1;
-  d.common.stiffness = 500;
-  d.common.damping = 0.05;
-  d.gamma = 20;
+  const double a = 0.5, b = 0.25;
+  double x[NN][3];
+  for (int i = 0; i < 4; i++) {
+    double u = i & 1 ? a : -a, w = i & 2 ? b : -b;
+    double p[3][3] = {{0, u, w}, {w, 0, u}, {u, w, 0}}; /* bars along y, z, x */
+    for (int g = 0; g < 3; g++)
+      for (int k = 0; k < 3; k++)
+        x[4 * g + i][k] = p[g][k];
+  }
+  double zmin = 1e9;
+  for (int i = 0; i < NN; i++)
+    zmin = fmin(zmin, x[i][2]);
   tsg_model *m = NULL;
-  char err[512];
-  CHECK_OK(tsg_generate_icosahedron(&d, &m, err, sizeof err));
-  if (m && tsg_model_finalize(m)) {
+  CHECK_OK(tsg_model_create(&m));
+  for (int i = 0; i < NN; i++) {
+    x[i][2] += 0.05 - zmin;
+    tsg_model_add_node(m, x[i], NULL);
+  }
+  for (int g = 0; g < 3; g++)
+    for (int j = 0; j < 2; j++) { /* ends i and i+1 (u = -a, +a) at the same w */
+      tsg_bar_def bar = tsg_default_bar();
+      bar.nodes[0] = 4 * g + 2 * j + 1, bar.nodes[1] = 4 * g + 2 * j + 2;
+      bar.mass = 0.5, bar.diameter = 0.04;
+      CHECK_OK(tsg_model_add_bar(m, &bar));
+    }
+  for (int i = 0; i < NN; i++)
+    for (int j = i + 1; j < NN; j++) {
+      double d =
+          sqrt(pow(x[i][0] - x[j][0], 2) + pow(x[i][1] - x[j][1], 2) + pow(x[i][2] - x[j][2], 2));
+      if (i / 4 == j / 4 || d > 0.62) continue;
+      tsg_string_def st = tsg_default_string();
+      st.nodes[0] = i + 1, st.nodes[1] = j + 1;
+      st.stiffness = 500, st.damping = 0.05;
+      st.rest_kind = TSG_FORCE_DENSITY, st.rest_value = 20;
+      CHECK_OK(tsg_model_add_string(m, &st));
+    }
+  double g[3] = {0, 0, -9.81};
+  tsg_model_set_gravity(m, g);
+  tsg_ground_def gr = tsg_default_ground();
+  gr.enabled = 1;
+  tsg_model_set_ground(m, &gr);
+  if (tsg_model_finalize(m)) {
     fprintf(stderr, "%s\n", tsg_model_error(m));
     tsg_model_destroy(&m);
   }
+  tsg_model_info info;
+  if (m) tsg_model_get_info(m, &info);
+  CHECK(m && info.bars == 6 && info.strings == 24);
   return m;
 }
 
-/* Positions at T_END (NULL on failure); throw: down and sideways, with a spin. */
 static const char *method_name(tsg_method m) {
   return m == TSG_METHOD_DP45       ? "dp45"
          : m == TSG_METHOD_VERNER65 ? "verner65"
@@ -108,6 +146,9 @@ static void every_method_every_tolerance(void) {
     CHECK(err[1] < 0.1 * err[0] || err[1] < 1e-9);
     CHECK(err[2] < 0.1 * err[1] || err[2] < 1e-9);
     CHECK(err[0] < 1e-3);
+    /* at rtol 1e-12 the explicit methods are within 1e-10 m (verner65 was 6e-10 m off
+       before its ARKODE table was completed: integrate.c verner65_table) */
+    if (methods[i] != TSG_METHOD_BDF) CHECK(err[3] < 1e-10);
   }
   tsg_model_destroy(&m);
 }
