@@ -476,10 +476,11 @@ static void stage_fluid(tsgi_dyn *d, double t, const double *n, const double *nd
     }
     tsgi_fluid_bar_in in = {d->b + 3 * i, d->bd + 3 * i, r,         rd,      om,
                             d->inv_l2[i], m->L[i],       m->dia[i], m->mA[i]};
-    tsgi_fluid_bar(&m->fluid, m->gravity, t, &in, fR, tf);
+    tsgi_fluid_bar_ex(&m->fluid, m->gravity, t, &in, fR, tf, &d->power.fluid_dissipation);
     d->power.fluid += v3_dot(fR, rd) + v3_dot(tf, om);
     v3_add(d->tau + 3 * i, tf, d->tau + 3 * i);
   }
+  tsgi_fluid_strings(m, t, n, nd, d->f, &d->power); /* strings with a diameter (H4) */
 }
 
 /* External torques on the bars: joint friction (eq. 49-50). */

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "core/vec3.h"
+#include "model/model_impl.h"
 
 void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double x[3], double t,
                          double u[3], double dudt[3]) {
@@ -57,7 +58,8 @@ static const double gauss4_w[4] = {0.1739274225687269, 0.3260725774312731, 0.326
  * local relative velocity at points along the bar, integrated to a force at the centre
  * and a torque about it. */
 static void strip_forces(const tsg_fluid_def *f, const double g[3], double t,
-                         const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
+                         const tsgi_fluid_bar_in *in, double fR[3], double tauR[3],
+                         double *p_diss) {
   const double rho = f->density, mu = f->viscosity, d = in->d, l = in->L;
   fR[0] = fR[1] = fR[2] = 0;
   tauR[0] = tauR[1] = tauR[2] = 0;
@@ -78,6 +80,7 @@ static void strip_forces(const tsg_fluid_def *f, const double g[3], double t,
       v3_scale(vn, -f->c_pressure * 0.5 * rho * d * vnn, fl);
       v3_axpy(-2.7 * f->c_tangential * sqrt(rho * mu * d * vnn), vt, fl);
       v3_axpy(w, fl, fR);
+      *p_diss += w * v3_dot(fl, v); /* on the local relative velocity: <= 0 */
       v3_scale(in->b, s, arm);
       v3_cross(arm, fl, m);
       v3_axpy(w, m, tauR);
@@ -117,15 +120,23 @@ static void added_mass_coupling(const tsg_fluid_def *f, const tsgi_fluid_bar_in 
 
 void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,
                     const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
-  double u[3], dudt[3], v[3], vt[3], vn[3];
+  tsgi_fluid_bar_ex(f, g, t, in, fR, tauR, NULL);
+}
+
+void tsgi_fluid_bar_ex(const tsg_fluid_def *f, const double g[3], double t,
+                       const tsgi_fluid_bar_in *in, double fR[3], double tauR[3], double *p_diss) {
+  double u[3], dudt[3], v[3], vt[3], vn[3], pd = 0;
   tsgi_fluid_velocity(f, g, in->r, t, u, dudt);
   v3_sub(in->rd, u, v);
   v3_scale(in->b, v3_dot(in->b, v) * in->inv_l2, vt);
   v3_sub(v, vt, vn);
-  if (f->strip)
-    strip_forces(f, g, t, in, fR, tauR);
-  else
+  if (f->strip) {
+    strip_forces(f, g, t, in, fR, tauR, &pd);
+  } else {
     centre_forces(f, vt, vn, in, fR, tauR);
+    pd = v3_dot(fR, v) + v3_dot(tauR, in->omega); /* drag on the relative motion: <= 0 */
+  }
+  if (p_diss) *p_diss += pd;
   added_mass_coupling(f, in, vt, vn, fR, tauR);
   const double volume = TSG_PI * 0.25 * in->d * in->d * in->L;
   if (f->buoyancy) v3_axpy(-f->density * volume, g, fR); /* beyond: ρ g V, up against gravity */
@@ -134,5 +145,62 @@ void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,
     double an[3];
     v3_perp(in->b, in->inv_l2, dudt, an);
     v3_axpy(f->density * volume + in->mA, an, fR);
+  }
+}
+
+double tsgi_fluid_kinetic_energy(const tsg_model *m, double t, const double *n, const double *nd) {
+  if (!m->fluid.enabled) return 0.0;
+  double e = 0;
+  for (int i = 0; i < m->nb; i++) {
+    const double *n1 = n + 6 * i, *v1 = nd + 6 * i;
+    double b[3], bd[3], r[3], rd[3], u[3], v[3], vn[3], w[3];
+    for (int k = 0; k < 3; k++) {
+      b[k] = n1[3 + k] - n1[k];
+      bd[k] = v1[3 + k] - v1[k];
+      r[k] = 0.5 * (n1[k] + n1[3 + k]);
+      rd[k] = 0.5 * (v1[k] + v1[3 + k]);
+    }
+    double il2 = 1.0 / v3_dot(b, b);
+    tsgi_fluid_velocity(&m->fluid, m->gravity, r, t, u, NULL);
+    v3_sub(rd, u, v);
+    v3_perp(b, il2, v, vn);
+    v3_cross(b, bd, w);
+    e += 0.5 * m->mA[i] * (v3_dot(vn, vn) + il2 * v3_dot(w, w) / 12.0); /* ‖ω‖² l² = ‖b×ḃ‖²/l² */
+  }
+  return e;
+}
+
+/* Pressure drag and Taylor friction of a string of diameter d (a cylinder, eq. 27-28 with
+ * the string's length), from the relative velocity of its midpoint, half to each end; none
+ * when the midpoint is above a free surface. Strings are massless: no added mass. */
+void tsgi_fluid_strings(const tsg_model *m, double t, const double *n, const double *nd, double *f,
+                        tsgi_power *pw) {
+  const tsg_fluid_def *fl = &m->fluid;
+  const double rho = fl->density, mu = fl->viscosity;
+  for (int s = 0; s < m->ns; s++) {
+    double d = m->strings[s].diameter;
+    if (!(d > 0)) continue;
+    int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
+    double x[3], xd[3], sv[3], u[3], v[3], vt[3], vn[3], F[3];
+    for (int k = 0; k < 3; k++) {
+      x[k] = 0.5 * (n[3 * a + k] + n[3 * b + k]);
+      xd[k] = 0.5 * (nd[3 * a + k] + nd[3 * b + k]);
+      sv[k] = n[3 * b + k] - n[3 * a + k];
+    }
+    if (fl->has_surface && x[2] > fl->surface) continue;
+    double l2 = v3_dot(sv, sv), l = sqrt(l2);
+    tsgi_fluid_velocity(fl, m->gravity, x, t, u, NULL);
+    v3_sub(xd, u, v);
+    v3_scale(sv, v3_dot(sv, v) / l2, vt);
+    v3_sub(v, vt, vn);
+    double vnn = v3_norm(vn);
+    v3_scale(vn, -fl->c_pressure * 0.5 * rho * l * d * vnn, F);
+    v3_axpy(-2.7 * fl->c_tangential * l * sqrt(rho * mu * d * vnn), vt, F);
+    v3_axpy(0.5, F, f + 3 * a);
+    v3_axpy(0.5, F, f + 3 * b);
+    if (pw) {
+      pw->fluid += v3_dot(F, xd);
+      pw->fluid_dissipation += v3_dot(F, v);
+    }
   }
 }

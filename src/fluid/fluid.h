@@ -3,6 +3,7 @@
 #ifndef TSG_FLUID_H
 #define TSG_FLUID_H
 
+#include "forces/forces.h"
 #include "tsgflow.h"
 
 /// Fluid velocity u(x, t) (m/s) and its local acceleration ∂u/∂t (m/s², may be NULL).
@@ -25,5 +26,19 @@ typedef struct {
 /// included when switched on.
 void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,
                     const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]);
+
+/// As tsgi_fluid_bar(); adds to *p_diss (may be NULL) the power (W, <= 0) of the drag and
+/// Taylor friction on the motion relative to the fluid.
+void tsgi_fluid_bar_ex(const tsg_fluid_def *f, const double g[3], double t,
+                       const tsgi_fluid_bar_in *in, double fR[3], double tauR[3], double *p_diss);
+
+/// Added-mass kinetic energy of the fluid (J): Σ ½ mA ‖vn‖² + ½ (mA l²/12) ‖ω‖², v relative
+/// to the fluid at each bar's centre (issue #10 §6).
+double tsgi_fluid_kinetic_energy(const tsg_model *m, double t, const double *n, const double *nd);
+
+/// Drag of strings with a diameter (issue #10 §4) added to the nodal forces f (6 nb), their
+/// power to pw->fluid and pw->fluid_dissipation (pw may be NULL).
+void tsgi_fluid_strings(const tsg_model *m, double t, const double *n, const double *nd, double *f,
+                        tsgi_power *pw);
 
 #endif

@@ -7,10 +7,11 @@
 
 /// Powers (W) of the non-conservative forces, for the energy audit.
 typedef struct {
-  double damping;  ///< string dampers
-  double ground;   ///< ground damping and clamping
-  double friction; ///< joint friction
-  double fluid;    ///< fluid forces (filled by the dynamics)
+  double damping;           ///< string dampers
+  double ground;            ///< ground damping and clamping
+  double friction;          ///< joint friction
+  double fluid;             ///< fluid forces (filled by the dynamics)
+  double fluid_dissipation; ///< of which drag and Taylor friction on the relative motion (<= 0)
 } tsgi_power;
 
 /// Nodal forces f (6 nb) at bar-end coordinates n, velocities nd: constant w, strings

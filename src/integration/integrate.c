@@ -14,6 +14,8 @@
  */
 #include "integration/integrate_impl.h"
 
+#include "fluid/fluid.h" /* tsgi_fluid_kinetic_energy (fluid books) */
+
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <math.h>
@@ -135,6 +137,7 @@ int tsgi_sim_rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
   yd[2 * nr + 1] = p.fluid;
   yd[2 * nr + 2] = p.ground;
   yd[2 * nr + 3] = p.friction;
+  yd[2 * nr + 4] = p.fluid_dissipation; /* fluid books (H4, issue #10 §6) */
   tsgi_dense_capture(s, t, y, yd);
   return 0;
 }
@@ -879,6 +882,10 @@ tsg_status tsg_sim_get_energy(const tsg_sim *s, tsg_energy *e) {
   e->work_fluid = y[1];
   e->work_ground = y[2];
   e->work_friction = y[3];
+  /* fluid books (H4, issue #10 §6): drag dissipation integrated, the rest by difference */
+  e->work_fluid_dissipation = y[4];
+  e->work_fluid_exchange = y[1] - y[4];
+  e->fluid_kinetic = tsgi_fluid_kinetic_energy(m, s->t, s->n_out, s->nd_out);
   return TSG_OK;
 }
 

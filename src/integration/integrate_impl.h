@@ -13,7 +13,7 @@
 #include "dynamics/dynamics.h"
 #include "model/model_impl.h"
 
-#define NAUDIT 4     /* accumulated works at the end of the state */
+#define NAUDIT 5     /* accumulated works at the end of the state */
 #define TSGI_RING 16 /* right-hand sides remembered for the dense output */
 
 /* Dense output of dp45 from its own stages (Dormand-Prince continuous extension). */

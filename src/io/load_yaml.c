@@ -74,6 +74,7 @@ typedef struct {
   ynode *root;
   tsg_model *m;
   int n_nodes;
+  double string_diameter; /* top-level string_diameter: default of strings' diameter */
   /* the item being read, for messages: "bar" and 3 give "bar 3" (index 0: no number) */
   const char *item;
   int index;
@@ -575,10 +576,10 @@ static int need_list(loader *L, const ynode *v, const char *what) {
 
 /* ---- the schema ------------------------------------------------------------------- */
 
-static const char *const top_names[] = {"format",    "name",    "description", "nodes",
-                                        "bars",      "strings", "constraints", "loads",
-                                        "gravity",   "ground",  "fluid",       "initial_velocities",
-                                        "simulation"};
+static const char *const top_names[] = {
+    "format",      "name",           "description", "nodes",  "bars",  "strings",
+    "constraints", "loads",          "gravity",     "ground", "fluid", "initial_velocities",
+    "simulation",  "string_diameter"};
 enum {
   T_FORMAT,
   T_NAME,
@@ -593,6 +594,7 @@ enum {
   T_FLUID,
   T_VELOCITIES,
   T_SIMULATION,
+  T_STRING_DIAMETER,
   T_COUNT
 };
 
@@ -637,8 +639,9 @@ static int load_bars(loader *L, const ynode *v) {
 }
 
 static const char *const string_names[] = {
-    "nodes", "stiffness", "damping", "rest_length", "force_density", "prestrain", "strain_limit"};
-enum { S_NODES, S_STIFFNESS, S_DAMPING, S_REST, S_FDENS, S_PRESTRAIN, S_LIMIT, S_COUNT };
+    "nodes",     "stiffness",    "damping", "rest_length", "force_density",
+    "prestrain", "strain_limit", "diameter"};
+enum { S_NODES, S_STIFFNESS, S_DAMPING, S_REST, S_FDENS, S_PRESTRAIN, S_LIMIT, S_DIA, S_COUNT };
 
 /* The later of two nodes in the file. */
 static const ynode *later(const ynode *a, const ynode *b) {
@@ -655,13 +658,15 @@ static int load_strings(loader *L, const ynode *v) {
   for (const ynode *e = v->u.first; e; e = e->next, i++) {
     const ynode *f[S_COUNT], *k[S_COUNT];
     tsg_string_def s = tsg_default_string();
+    s.diameter = L->string_diameter;
     L->index = i + 1;
     if (need_map(L, e, NULL, "{nodes: [i, j], stiffness: N/m, ...}") ||
         map_keys(L, e, NULL, string_names, S_COUNT, f, k) || require(L, e, f[S_NODES], "nodes") ||
         require(L, e, f[S_STIFFNESS], "stiffness") || get_pair(L, f[S_NODES], "nodes", s.nodes) ||
         get_num(L, f[S_STIFFNESS], "stiffness", &s.stiffness) ||
         (f[S_DAMPING] && get_num(L, f[S_DAMPING], "damping", &s.damping)) ||
-        (f[S_LIMIT] && get_num(L, f[S_LIMIT], "strain_limit", &s.strain_limit)))
+        (f[S_LIMIT] && get_num(L, f[S_LIMIT], "strain_limit", &s.strain_limit)) ||
+        (f[S_DIA] && get_num(L, f[S_DIA], "diameter", &s.diameter)))
       return 1;
     /* at most one way of giving the rest length; none: prestrain 0 (the default) */
     const ynode *given[3];
@@ -1004,6 +1009,9 @@ static int load_root(loader *L) {
   if (!f[T_BARS]) return fail(L, r, "missing required key 'bars' (the list of bars)");
   if ((f[T_NAME] && load_text(L, f[T_NAME], "name")) ||
       (f[T_DESCRIPTION] && load_text(L, f[T_DESCRIPTION], "description")) ||
+      (f[T_STRING_DIAMETER] && (L->item = NULL, L->index = 0,
+                                get_num(L, f[T_STRING_DIAMETER], "string_diameter",
+                                        &L->string_diameter))) ||
       load_nodes(L, f[T_NODES]) || load_bars(L, f[T_BARS]) ||
       (f[T_STRINGS] && load_strings(L, f[T_STRINGS])) ||
       (f[T_CONSTRAINTS] && load_constraints(L, f[T_CONSTRAINTS])) ||

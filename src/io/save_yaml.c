@@ -174,6 +174,7 @@ tsg_status tsgi_model_write_yaml_c(const tsg_model *m, const tsgi_yaml_meta *met
             num(a, s->stiffness), num(b, s->damping), rest_key(s->rest_kind),
             num(c, s->rest_value));
     if (s->strain_limit > 0) fprintf(f, ", strain_limit: %s", num(d, s->strain_limit));
+    if (s->diameter > 0) fprintf(f, ", diameter: %s", num(d, s->diameter));
     fputs("}\n", f);
   }
   if (m->n_cons) fputs("constraints:\n", f);

@@ -461,6 +461,9 @@ static tsg_status validate_items(tsg_model *m) {
     if (!isfinite(s->strain_limit))
       return tsgi_model_fail(m, TSG_ITEM_STRING, i, "strain_limit",
                              "string %d: strain_limit is not finite", i + 1);
+    if (!isfinite(s->diameter) || s->diameter < 0)
+      return tsgi_model_fail(m, TSG_ITEM_STRING, i, "diameter",
+                             "string %d: diameter must be >= 0 m, got %g", i + 1, s->diameter);
     double l = dist3(m->node_xyz + 3 * (s->nodes[0] - 1), m->node_xyz + 3 * (s->nodes[1] - 1));
     if (!isfinite(l))
       return tsgi_model_fail(m, TSG_ITEM_STRING, i, "nodes",
@@ -576,6 +579,13 @@ static tsg_status validate_items(tsg_model *m) {
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "coupling", "fluid: coupling is not finite");
     if (!finite3(f->velocity))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "velocity", "fluid: velocity is not finite");
+    if ((unsigned)f->added_mass_model > TSG_ADDED_MASS_PAPER)
+      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "added_mass_model",
+                             "fluid: added_mass_model must be crossflow, kirchhoff, morison or "
+                             "paper, got %d",
+                             (int)f->added_mass_model);
+    if (f->has_surface && !isfinite(f->surface))
+      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface", "fluid: surface is not finite");
     if ((unsigned)f->added_mass_model > TSG_ADDED_MASS_PAPER)
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "added_mass_model",
                              "fluid: added_mass_model must be crossflow, kirchhoff, morison or "
