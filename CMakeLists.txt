@@ -148,3 +148,13 @@ if(TSG_STATIC_LAPACK AND NOT TSG_SANITIZE)
   endif()
 endif()
 # ---- end start-up ----
+# ---- outputs (H6, issue #13): HDF5 for results.h5 (Debian libhdf5-dev, serial) ----
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5-serial)
+foreach(tgt tsgflow_static tsgflow_shared tsgflow)
+  target_link_libraries(${tgt} PRIVATE PkgConfig::HDF5)
+endforeach()
+if(TARGET output_test_output) # the test reads results.h5 itself
+  target_link_libraries(output_test_output PRIVATE PkgConfig::HDF5)
+endif()
+install(FILES include/tsgflow_output.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# ---- end outputs ----

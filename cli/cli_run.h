@@ -10,8 +10,11 @@ typedef struct {
   double t_end, rtol, atol, output_dt; /* NAN: the model's own */
   int method, solver, project;         /* < 0: the model's own */
   int quiet, no_progress;
-  double checkpoint_every; /* simulated seconds between checkpoints; NAN or <= 0: none */
-  int resume;              /* nonzero: continue the run in outdir from its checkpoint */
+  double checkpoint_every;      /* simulated seconds between checkpoints; NAN or <= 0: none */
+  int resume;                   /* nonzero: continue the run in outdir from its checkpoint */
+  int output_format;            /* tsg_output_format; < 0: the model's */
+  unsigned quantities;          /* TSG_Q_* bits; 0: the model's */
+  int vtk;                      /* < 0: the model's; 1: write VTK frames */
   const char *const *overrides; /* --set PATH=VALUE, applied in order (H8) */
   int n_overrides;
 } cli_run_args;

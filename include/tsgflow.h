@@ -644,4 +644,5 @@ TSG_API void tsg_sim_interrupt(tsg_sim *sim);
 #endif
 #include "tsgflow_generators.h" /* generators: prism, tower, icosahedron, T/D-bar, grid */
 #include "tsgflow_statics.h" /* statics: prestress, equilibrium, form finding, modes */
+#include "tsgflow_output.h"  /* outputs: quantities, CSV, HDF5, VTK, summary */
 #endif /* TSGFLOW_H */

@@ -594,6 +594,7 @@ enum {
   T_FLUID,
   T_VELOCITIES,
   T_SIMULATION,
+  T_OUTPUT,
   T_STRING_DIAMETER,
   T_COUNT
 };
@@ -980,6 +981,65 @@ static int load_simulation(loader *L, const ynode *v) {
   return st ? builder_fail(L, st, v) : 0;
 }
 
+/* output: {format, quantities, nodes, strings, bars, vtk} (docs/outputs.md; H6) */
+static const char *const output_names[] = {"format",  "quantities", "nodes",
+                                           "strings", "bars",       "vtk"};
+enum { U_FORMAT, U_QUANT, U_NODES, U_STRINGS, U_BARS, U_VTK, U_N };
+static const char *const format_names[] = {"auto", "csv", "hdf5"};
+static const char *const quantity_names[] = {"positions",  "velocities",        "tensions",
+                                             "bar_forces", "constraint_forces", "fluid_forces",
+                                             "energy",     "contacts"};
+
+/* A list of 1-based member numbers up to @p max (arena memory). */
+static int get_members(loader *L, const ynode *v, const char *field, int max, const int **out,
+                       int *n) {
+  if (v->kind != Y_SEQ)
+    return fail(L, v, "%s must be a list of 1-based numbers, got %s", subject_buf(L, field),
+                describe(L, v));
+  int *ids = arena_alloc(L, sizeof(int) * v->len + 1), k = 0;
+  if (!ids) return fail_pos(L, TSG_ERR_NOMEM, 0, 0, "out of memory"), 1;
+  for (const ynode *e = v->u.first; e; e = e->next) {
+    long long x = 0;
+    if (get_int(L, e, field, "a 1-based number", 1, max, &x)) return 1;
+    ids[k++] = (int)x;
+  }
+  *out = ids, *n = k;
+  return 0;
+}
+
+static int get_quantities(loader *L, const ynode *v, unsigned *q) {
+  int one = v->kind == Y_SCALAR, idx = 0;
+  if (!one && v->kind != Y_SEQ)
+    return fail(L, v, "output: quantities must be a list of names, got %s", describe(L, v));
+  *q = 0;
+  for (const ynode *e = one ? v : v->u.first; e; e = one ? NULL : e->next) {
+    if (get_enum(L, e, "quantities", quantity_names, 8, &idx)) return 1;
+    *q |= 1u << idx;
+  }
+  return 0;
+}
+
+static int load_output(loader *L, const ynode *v, int bars, int strings) {
+  L->item = "output", L->index = 0;
+  const ynode *f[U_N];
+  tsg_output_options o;
+  tsg_model_output_options(L->m, &o);
+  int format = (int)o.format;
+  if (need_map(L, v, NULL, "{format, quantities, nodes, vtk, ...}") ||
+      map_keys(L, v, NULL, output_names, U_N, f, NULL) ||
+      (f[U_FORMAT] && get_enum(L, f[U_FORMAT], "format", format_names, 3, &format)) ||
+      (f[U_QUANT] && get_quantities(L, f[U_QUANT], &o.quantities)) ||
+      (f[U_NODES] && get_members(L, f[U_NODES], "nodes", L->n_nodes, &o.nodes, &o.n_nodes)) ||
+      (f[U_STRINGS] &&
+       get_members(L, f[U_STRINGS], "strings", strings, &o.strings, &o.n_strings)) ||
+      (f[U_BARS] && get_members(L, f[U_BARS], "bars", bars, &o.bars, &o.n_bars)) ||
+      (f[U_VTK] && get_bool(L, f[U_VTK], "vtk", &o.vtk)))
+    return 1;
+  o.format = (tsg_output_format)format;
+  tsg_status st = tsg_model_set_output_options(L->m, &o);
+  return st ? builder_fail(L, st, v) : 0;
+}
+
 static int load_text(loader *L, const ynode *v, const char *key) {
   L->item = key, L->index = 0;
   if (v->kind == Y_SCALAR) return 0;
@@ -1018,7 +1078,9 @@ static int load_root(loader *L) {
       (f[T_LOADS] && load_loads(L, f[T_LOADS])) ||
       (f[T_VELOCITIES] && load_velocities(L, f[T_VELOCITIES])) ||
       (f[T_GROUND] && load_ground(L, f[T_GROUND])) || (f[T_FLUID] && load_fluid(L, f[T_FLUID])) ||
-      (f[T_SIMULATION] && load_simulation(L, f[T_SIMULATION])))
+      (f[T_SIMULATION] && load_simulation(L, f[T_SIMULATION])) ||
+      (f[T_OUTPUT] && load_output(L, f[T_OUTPUT], (int)f[T_BARS]->len,
+                                  f[T_STRINGS] ? (int)f[T_STRINGS]->len : 0)))
     return 1;
   if (f[T_GRAVITY]) {
     double g[3];

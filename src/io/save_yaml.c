@@ -11,6 +11,7 @@
  */
 #include "model/generators.h"
 #include "model/model_impl.h"
+#include "output/output_impl.h" /* tsgo_write_yaml: the output: block */
 
 #include <errno.h>
 #include <fcntl.h>
@@ -211,6 +212,7 @@ tsg_status tsgi_model_write_yaml_c(const tsg_model *m, const tsgi_yaml_meta *met
     }
   }
   write_simulation(f, &m->sim);
+  tsgo_write_yaml(f, m);
   return ferror(f) ? TSG_ERR_IO : TSG_OK;
 }
 

@@ -161,6 +161,7 @@ void tsg_model_destroy(tsg_model **model) {
   free(m->cons);
   free(m->load_node);
   free(m->load_force);
+  free(m->output); /* output options: one block (src/output/) */
   free(m);
   *model = NULL;
 }

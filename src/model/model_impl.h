@@ -53,6 +53,7 @@ struct tsg_model {
   tsg_fluid_def fluid;
   tsg_sim_options sim;
   int sim_set;
+  void *output; /* output options (src/output/options.c): one malloc'ed block */
 
   /* ---- last error ---- */
   char err[512];
