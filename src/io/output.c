@@ -175,7 +175,10 @@ static void jenergy(FILE *f, const char *key, const tsg_energy *e) {
                {"work_damping", e->work_damping},
                {"work_fluid", e->work_fluid},
                {"work_ground", e->work_ground},
-               {"work_friction", e->work_friction}};
+               {"work_friction", e->work_friction},
+               {"work_fluid_dissipation", e->work_fluid_dissipation}, /* H4, issue #10 §6 */
+               {"work_fluid_exchange", e->work_fluid_exchange},
+               {"fluid_kinetic", e->fluid_kinetic}};
   fprintf(f, "  \"%s\": {", key);
   for (size_t k = 0; k < sizeof items / sizeof items[0]; k++) {
     fprintf(f, "%s\"%s\": ", k ? ", " : "", items[k].name);
