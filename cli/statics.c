@@ -21,8 +21,8 @@ static void put_num(FILE *f, double x) {
   }
   char buf[40];
   for (int prec = 15; prec <= 17; prec++) {
-    snprintf(buf, sizeof buf, "%.*g", prec, x);
-    if (strtod(buf, NULL) == x) break;
+    tsg_snprintf(buf, sizeof buf, "%.*g", prec, x); /* C locale: JSON numbers */
+    if (tsg_strtod(buf, NULL) == x) break;
   }
   fputs(buf, f);
 }
@@ -84,7 +84,7 @@ static tsg_model *load(const char *path, int *code) {
 /* A positive finite number from an option's argument. */
 static int parse_pos(const char *cmd, const char *opt, const char *s, double *out) {
   char *end = NULL;
-  double v = strtod(s, &end);
+  double v = tsg_strtod(s, &end);
   if (!end || end == s || *end || !isfinite(v) || !(v > 0)) {
     fprintf(stderr, "tsgflow %s: error: %s needs a positive number, got '%s'\n", cmd, opt, s);
     return 0;
@@ -580,7 +580,7 @@ static double *read_densities(const char *path, int want, char *msg, size_t n) {
   for (; k < want; k++) {
     while (*p && strchr(" \t\r\n,", *p))
       p++;
-    double v = strtod(p, &end);
+    double v = tsg_strtod(p, &end);
     if (end == p || !isfinite(v)) break;
     q[k] = v, p = end;
   }
@@ -588,7 +588,7 @@ static double *read_densities(const char *path, int want, char *msg, size_t n) {
     p++;
   int more = 0;
   if (*p && *p != ']') {
-    strtod(p, &end);
+    tsg_strtod(p, &end);
     more = end != p;
   }
   free(buf);

@@ -10,6 +10,7 @@
 #include "prism_util.h"
 #include "tsg_test.h"
 #include "tsgflow.h"
+#include "tsgflow_generators.h"
 
 static tsg_model *prism(int p, double twist_deg) {
   tsg_model *m = test_prism(p, twist_deg, 15.0, 0);
@@ -86,6 +87,35 @@ static void test_prism_p(void) {
   }
 }
 
+/* The public generator's p-bar prisms (default twist 90° + 180°/p, unequal radii):
+   one feasible self-stress state whose force densities are the generator's own. */
+static void test_generated_prisms(void) {
+  for (int p = 3; p <= 8; p++) {
+    tsg_prism_def d = tsg_default_prism();
+    d.bars = p;
+    d.radius_top = 0.2;
+    tsg_model *m = NULL;
+    char err[256] = "";
+    CHECK_OK(tsg_generate_prism(&d, &m, err, sizeof err));
+    if (!m) continue;
+    CHECK_OK(tsg_model_finalize(m));
+    tsg_prestress_result r;
+    CHECK_OK(tsg_prestress(m, NULL, NULL, &r, NULL, 0));
+    CHECK(r.self_stress_states == 1);
+    CHECK(r.feasible);
+    double gb, gt, gv;
+    CHECK_OK(tsg_prism_equilibrium(p, 0.25, 0.2, 15, &gb, &gt, &gv));
+    if (r.self_stress_states == 1) {
+      CHECK_REL(r.force_densities[0], gb, 1e-8);
+      CHECK_REL(r.force_densities[p], gt, 1e-8);
+      CHECK_REL(r.force_densities[2 * p], gv, 1e-8);
+      CHECK_REL(r.force_densities[3 * p], -15, 1e-8);
+    }
+    tsg_prestress_result_free(&r);
+    tsg_model_destroy(&m);
+  }
+}
+
 /* Nodes 1..3 fixed (the paper's Ex. 1): the reactions add self-stress states among the
    bottom strings, and no rigid-body mode is left. */
 static void test_prism3_fixed(void) {
@@ -107,5 +137,6 @@ int main(void) {
   RUN(test_prism3_130);
   RUN(test_prism_p);
   RUN(test_prism3_fixed);
+  RUN(test_generated_prisms);
   return TSG_TEST_DONE();
 }
