@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "cli_run.h"
+#include "paper_physics.h"
 #include "tsgflow.h"
 #include "tsgflow_plot.h"
 
@@ -700,6 +701,10 @@ static int write_report(paper_study *S) {
   report_ex2(S, f);
   report_ex3(S, f, &F);
   report_checks(S, &F, &ck, f);
+  paper_physics(f, /* H4: issue #10 §1, §7 */
+                &(paper_physics_in){S->models[1], S->meas[0].period, S->meas[1].period, F.ratio,
+                                    F.cv, F.cw, S->meas[3].drift_x, S->output_dt},
+                &ck.passed, &ck.failed);
   fprintf(f, "\n%d passed, %d failed\n", ck.passed, ck.failed);
   fclose(f);
   printf("tsgflow paper: %d runs, figures and %s in %.2f s wall; checks: %d passed, %d "
