@@ -2,7 +2,8 @@
 # tsgflow equilibrium: the paper's Ex. 1 (nodes 1-3 fixed, every string at 5√3 N/m) moves
 # to an equilibrium whose written model is at rest (a second run moves nothing and
 # `check` sees no residual); --update-rest-lengths keeps the geometry; a free prism under
-# gravity has none (exit 3, "no equilibrium found", nothing written); never over the input.
+# gravity has none (exit 3, "no equilibrium found", nothing written); never over the input;
+# `check` points to `equilibrium` for Ex. 1 as given, and not for its equilibrium.
 bin=$1; src=$2; work=$3; pass=0; fail=0
 ok() { if "$@"; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL: $*"; fi; }
 rm -rf "$work"; mkdir -p "$work"
@@ -16,6 +17,8 @@ ok test -s "$work/eq.yaml"
 "$bin" equilibrium "$work/eq.yaml" -o "$work/eq2.yaml" > "$work/out2"; ok test $? -eq 0
 move=$(awk '/max node move/ {print $4}' "$work/out2")
 ok awk -v m="$move" 'BEGIN { exit !(m < 1e-12) }'
+"$bin" check "$ex1" > "$work/check0" 2>&1; ok test $? -eq 0
+ok grep -q "the model is not in equilibrium (residual .* N): try \`tsgflow equilibrium\`" "$work/check0"
 "$bin" check "$work/eq.yaml" > "$work/check" 2>&1; ok test $? -eq 0
 ok bash -c "! grep -q 'not in equilibrium' '$work/check'"
 # the given geometry kept, rest lengths changed
