@@ -158,3 +158,9 @@ if(TARGET output_test_output) # the test reads results.h5 itself
 endif()
 install(FILES include/tsgflow_output.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # ---- end outputs ----
+# ---- bindings (H8): Python package, Octave/MATLAB MEX gateway ----
+add_subdirectory(python)
+if(EXISTS ${PROJECT_SOURCE_DIR}/octave/CMakeLists.txt)
+  add_subdirectory(octave)
+endif()
+# ---- end bindings ----
