@@ -6,7 +6,7 @@ ifeq ($(CI),true)
 CMAKE_FLAGS += -DTSG_WERROR=ON
 endif
 
-.PHONY: all deps build demo test test-sanitize bench memcheck fuzz format format-check clean
+.PHONY: all deps build demo test test-sanitize test-clang bench memcheck fuzz format format-check clean
 
 all: build
 
@@ -31,6 +31,13 @@ test-sanitize: deps
 	@cd build-san && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	  ctest --output-on-failure -j $(JOBS)
+
+# A clang build with -Wconversion (implicit conversions that may change a value; errors
+# under CI like every warning) and its quick tests (third CI stage).
+test-clang: deps
+	@CC=clang cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Debug -DTSG_CONVERSION=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build-clang -j $(JOBS)
+	@cd build-clang && ctest -L quick --output-on-failure -j $(JOBS)
 
 bench: deps
 	@TSG_WITH_MUJOCO=1 bash scripts/setup-deps
@@ -73,4 +80,4 @@ octave: build
 # ---- end bindings ----
 
 clean:
-	rm -rf $(BUILD) build-san build-bench out
+	rm -rf $(BUILD) build-san build-clang build-bench out

@@ -3,6 +3,8 @@
 #ifndef TSG_CLI_H
 #define TSG_CLI_H
 
+#include "tsgflow.h"
+
 enum { EXIT_OK = 0, EXIT_INTERNAL = 1, EXIT_USAGE = 2, EXIT_SIMFAIL = 3 };
 
 int cmd_check(int argc, char **argv);    /* cli/check.c */
@@ -13,6 +15,6 @@ int cmd_plot(int argc, char **argv);     /* cli/plot.c */
 int cmd_statics(int argc, char **argv);  /* cli/statics.c: prestress equilibrium formfind modes */
 
 /* Map a library status to an exit status. */
-int cli_exit_for(int status);
+int cli_exit_for(tsg_status status);
 
 #endif

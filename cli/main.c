@@ -29,7 +29,7 @@ static void usage(FILE *f) {
              "exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 simulation failed\n");
 }
 
-int cli_exit_for(int status) {
+int cli_exit_for(tsg_status status) {
   switch (status) {
   case TSG_OK:
     return EXIT_OK;
@@ -65,14 +65,10 @@ int main(int argc, char **argv) {
   static const struct {
     const char *name;
     int (*fn)(int, char **);
-  } cmds[] = {{"check", cmd_check},
-              {"run", cmd_run},
-              {"generate", cmd_generate},
-              {"paper", cmd_paper},
-              {"plot", cmd_plot},
-              {"prestress", cmd_statics}, /* statics: cli/statics.c */
-              {"equilibrium", cmd_statics},
-              {"modes", cmd_statics},
+  } cmds[] = {{"check", cmd_check},         {"run", cmd_run},
+              {"generate", cmd_generate},   {"paper", cmd_paper},
+              {"plot", cmd_plot},           {"prestress", cmd_statics}, /* statics: cli/statics.c */
+              {"equilibrium", cmd_statics}, {"modes", cmd_statics},
               {"formfind", cmd_statics}};
   for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
     if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);

@@ -39,8 +39,8 @@ extern "C" {
 #define TSG_VERSION_STR(x) TSG_VERSION_STR_(x)
 /// Library version as a string "MAJOR.MINOR.PATCH".
 #define TSG_VERSION_STRING                                                                         \
-  TSG_VERSION_STR(TSG_VERSION_MAJOR) "." TSG_VERSION_STR(TSG_VERSION_MINOR) "." TSG_VERSION_STR(  \
-      TSG_VERSION_PATCH)
+  TSG_VERSION_STR(TSG_VERSION_MAJOR)                                                               \
+  "." TSG_VERSION_STR(TSG_VERSION_MINOR) "." TSG_VERSION_STR(TSG_VERSION_PATCH)
 
 /// The one status table. X(name, value, message).
 #define TSG_STATUS_LIST(X)                                                                         \
@@ -364,8 +364,7 @@ TSG_API tsg_save_options tsg_default_save_options(void);
 /// tsg_default_save_options()); TSG_ERR_IO (cannot write; @p err names the file and why);
 /// TSG_ERR_NOMEM.
 TSG_API tsg_status tsg_model_save_with(const tsg_model *model, const char *path,
-                                       const tsg_save_options *options, char *err,
-                                       size_t err_size);
+                                       const tsg_save_options *options, char *err, size_t err_size);
 /// The tsgflow/1 YAML text of @p model (as tsg_model_save_with() writes it) in a new
 /// NUL-terminated buffer *text (free it with tsg_free()); *length (may be NULL) receives
 /// its length without the NUL.
@@ -458,8 +457,8 @@ TSG_API tsg_status tsg_model_rest_forces(const tsg_model *model, double *tension
 /// @return TSG_OK; TSG_ERR_INPUT (also for a bad override); TSG_ERR_IO; TSG_ERR_ARG;
 /// TSG_ERR_TOO_LARGE; TSG_ERR_NOMEM.
 TSG_API tsg_status tsg_model_load_ex(const char *path, const char *text, size_t text_len,
-                                     const char *const *overrides, int n_overrides,
-                                     tsg_model **out, char *err, size_t err_size);
+                                     const char *const *overrides, int n_overrides, tsg_model **out,
+                                     char *err, size_t err_size);
 
 /* ------------------------------------------------------------------------------------ */
 /* Simulation                                                                           */
@@ -643,6 +642,6 @@ TSG_API void tsg_sim_interrupt(tsg_sim *sim);
 }
 #endif
 #include "tsgflow_generators.h" /* generators: prism, tower, icosahedron, T/D-bar, grid */
-#include "tsgflow_statics.h" /* statics: prestress, equilibrium, form finding, modes */
-#include "tsgflow_output.h"  /* outputs: quantities, CSV, HDF5, VTK, summary */
-#endif /* TSGFLOW_H */
+#include "tsgflow_output.h"     /* outputs: quantities, CSV, HDF5, VTK, summary */
+#include "tsgflow_statics.h"    /* statics: prestress, equilibrium, form finding, modes */
+#endif                          /* TSGFLOW_H */

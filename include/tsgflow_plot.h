@@ -69,34 +69,35 @@ typedef struct {
 /// are not used: only label, colour and dash); a panel whose legend equals the previous
 /// panel's shows none.
 typedef struct {
-  const char *ylabel;       ///< y axis label with its unit, e.g. "x (m)"
+  const char *ylabel;      ///< y axis label with its unit, e.g. "x (m)"
   const tsg_curve *curves; ///< n_curves curves
-  int n_curves;             ///< >= 1
-  int log_y;                ///< nonzero: logarithmic y axis
+  int n_curves;            ///< >= 1
+  int log_y;               ///< nonzero: logarithmic y axis
   const tsg_curve *legend; ///< NULL, or n_legend legend entries replacing the curves'
   int n_legend;
 } tsg_panel;
 
 /// A whole figure.
 typedef struct {
-  const char *title;        ///< page title (may be NULL)
-  const char *subtitle;     ///< smaller line under the title (may be NULL)
-  const char *xlabel;       ///< x axis label under the bottom panel; NULL: "time t (s)"
+  const char *title;       ///< page title (may be NULL)
+  const char *subtitle;    ///< smaller line under the title (may be NULL)
+  const char *xlabel;      ///< x axis label under the bottom panel; NULL: "time t (s)"
   const tsg_panel *panels; ///< n_panels panels, top to bottom
-  int n_panels;             ///< 1 .. 8
-  int width, height;        ///< pixels; 0: 1200 × 900
+  int n_panels;            ///< 1 .. 8
+  int width, height;       ///< pixels; 0: 1200 × 900
 } tsg_figure;
 
 /// Draw a figure of stacked panels into the PNG file @p path.
-TSG_PLOT_API tsg_status tsg_plot_figure(const char *path, const tsg_figure *fig, char *err, size_t err_size);
+TSG_PLOT_API tsg_status tsg_plot_figure(const char *path, const tsg_figure *fig, char *err,
+                                        size_t err_size);
 
 /// Several series against time, one panel per component (e.g. x, y, z of nodes 4, 5, 6).
 /// @p data holds n_series × n_panels × n_t values: series s, panel p, time k at
 /// data[(s * n_panels + p) * n_t + k]. @p labels has n_series legend texts (may be NULL).
-TSG_PLOT_API tsg_status tsg_plot_series(const char *path, const char *title, const char *const *ylabels,
-                            int n_panels, const double *t, int n_t, int n_series,
-                            const double *data, const char *const *labels, char *err,
-                            size_t err_size);
+TSG_PLOT_API tsg_status tsg_plot_series(const char *path, const char *title,
+                                        const char *const *ylabels, int n_panels, const double *t,
+                                        int n_t, int n_series, const double *data,
+                                        const char *const *labels, char *err, size_t err_size);
 
 /// One run of several series drawn against another on shared axes: run A solid, run B
 /// dashed, the same colour per series. Layouts of data_a / data_b as in tsg_plot_series
@@ -116,12 +117,13 @@ typedef struct {
   const double *data_b;
 } tsg_overlay;
 TSG_PLOT_API tsg_status tsg_plot_series_overlay(const char *path, const tsg_overlay *ov, char *err,
-                                    size_t err_size);
+                                                size_t err_size);
 
 /// Several series on one logarithmic panel (errors): series s at data[s * n_t + k].
 TSG_PLOT_API tsg_status tsg_plot_log_series(const char *path, const char *title, const char *ylabel,
-                                const double *t, int n_t, int n_series, const double *data,
-                                const char *const *labels, char *err, size_t err_size);
+                                            const double *t, int n_t, int n_series,
+                                            const double *data, const char *const *labels,
+                                            char *err, size_t err_size);
 
 /// Views of a structure at several times, drawn side by side with the same axes.
 typedef struct {
@@ -142,7 +144,8 @@ typedef struct {
 
 /// Time-lapse 3D views: bars thick black, strings thin red, ground grey, flow blue.
 TSG_PLOT_API tsg_status tsg_plot_structure_3d(const char *path, const char *title,
-                                  const tsg_structure_views *views, char *err, size_t err_size);
+                                              const tsg_structure_views *views, char *err,
+                                              size_t err_size);
 
 /* ------------------------------------------------------------------------------------ */
 /* A run's trajectory.csv (plot/trajectory_csv.c)                                       */
@@ -172,7 +175,8 @@ typedef struct {
 /// TSG_ERR_IO if the file cannot be read and TSG_ERR_INPUT if it breaks the contract,
 /// with "FILE:LINE: message" in @p err (may be NULL). A file with a header but no complete
 /// row is an error too.
-TSG_PLOT_API tsg_status tsg_trajectory_read(const char *path, tsg_trajectory *out, char *err, size_t err_size);
+TSG_PLOT_API tsg_status tsg_trajectory_read(const char *path, tsg_trajectory *out, char *err,
+                                            size_t err_size);
 
 /// Free the arrays of @p tr and zero it (NULL is accepted).
 TSG_PLOT_API void tsg_trajectory_free(tsg_trajectory *tr);
@@ -211,24 +215,24 @@ static inline const double *tsg_trajectory_vel(const tsg_trajectory *tr, int k, 
 
 /// What to draw.
 typedef struct {
-  const char *dir;                ///< output directory (must exist)
+  const char *dir;               ///< output directory (must exist)
   const tsg_trajectory *run;     ///< the run
-  const char *label;              ///< name of the run in titles and legends (may be NULL)
-  const tsg_model *model;         ///< finalised model of the run, or NULL
+  const char *label;             ///< name of the run in titles and legends (may be NULL)
+  const tsg_model *model;        ///< finalised model of the run, or NULL
   const tsg_trajectory *compare; ///< a second run for the overlays, or NULL
-  const char *label2;             ///< name of the second run (may be NULL)
-  const int *nodes;               ///< 1-based nodes of the coordinate figures
-  int n_nodes;                    ///< 0: 4, 5, 6 if there are >= 6 nodes, else up to 6
-  const double *times;            ///< times of the time-lapse views, s
-  int n_times;                    ///< 0: 0, 1, 2 s (or start, middle, end if shorter)
+  const char *label2;            ///< name of the second run (may be NULL)
+  const int *nodes;              ///< 1-based nodes of the coordinate figures
+  int n_nodes;                   ///< 0: 4, 5, 6 if there are >= 6 nodes, else up to 6
+  const double *times;           ///< times of the time-lapse views, s
+  int n_times;                   ///< 0: 0, 1, 2 s (or start, middle, end if shorter)
 } tsg_run_plot;
 
 /// What was drawn.
 typedef struct {
-  int n_written;                                 ///< figures written
+  int n_written;                               ///< figures written
   char written[TSG_FIG_MAX][TSG_FIG_PATH_MAX]; ///< their paths
-  int n_notes;                                   ///< figures skipped
-  char notes[TSG_FIG_MAX][256];                 ///< "NAME.png: reason"
+  int n_notes;                                 ///< figures skipped
+  char notes[TSG_FIG_MAX][256];                ///< "NAME.png: reason"
 } tsg_run_plot_result;
 
 /// Draw the figures of a run into req->dir. TSG_ERR_ARG for bad nodes or times,
@@ -236,23 +240,25 @@ typedef struct {
 /// a figure cannot be written; @p err (may be NULL) gets a one-line reason. Figures
 /// written before a failure are listed in @p res.
 TSG_PLOT_API tsg_status tsg_plot_run(const tsg_run_plot *req, tsg_run_plot_result *res, char *err,
-                         size_t err_size);
+                                     size_t err_size);
 
 /// The nodes fixed by the model's `fix` constraints, in order of first appearance:
 /// 1-based node, axes bits (TSG_AXIS_*; constraints on the same node are merged) and the
 /// position it is fixed at (3 doubles: `at` if given, else its initial position). Arrays
 /// (any may be NULL) hold @p cap entries; *count receives the number of fixed nodes, which
 /// may exceed @p cap.
-TSG_PLOT_API tsg_status tsg_plot_fixed_nodes(const tsg_model *model, int *nodes, unsigned *axes, double *at,
-                                  int cap, int *count);
+TSG_PLOT_API tsg_status tsg_plot_fixed_nodes(const tsg_model *model, int *nodes, unsigned *axes,
+                                             double *at, int cap, int *count);
 
 /// Bar length errors |‖n_j − n_i‖ − l(0)| (m) of every bar at every row of @p tr:
 /// out[b * n_rows + k] for bar b. @p out holds bars × n_rows doubles.
-TSG_PLOT_API tsg_status tsg_plot_bar_length_errors(const tsg_model *model, const tsg_trajectory *tr, double *out);
+TSG_PLOT_API tsg_status tsg_plot_bar_length_errors(const tsg_model *model, const tsg_trajectory *tr,
+                                                   double *out);
 
 /// Distances (m) of the fixed nodes from their fixed positions, over their fixed axes:
 /// out[f * n_rows + k] for the f-th node of tsg_plot_fixed_nodes().
-TSG_PLOT_API tsg_status tsg_plot_fixed_node_errors(const tsg_model *model, const tsg_trajectory *tr, double *out);
+TSG_PLOT_API tsg_status tsg_plot_fixed_node_errors(const tsg_model *model, const tsg_trajectory *tr,
+                                                   double *out);
 
 #ifdef __cplusplus
 }

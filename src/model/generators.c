@@ -197,7 +197,8 @@ static void begin(builder *b, const tsg_generator_common *c, char *err, size_t e
   else if (!(isfinite(c->flow_velocity[0]) && isfinite(c->flow_velocity[1]) &&
              isfinite(c->flow_velocity[2])))
     fail(b, TSG_ERR_ARG, "flow velocity must be finite");
-  else if (!c->water && (c->flow_velocity[0] || c->flow_velocity[1] || c->flow_velocity[2]))
+  else if (!c->water &&
+           (c->flow_velocity[0] != 0 || c->flow_velocity[1] != 0 || c->flow_velocity[2] != 0))
     fail(b, TSG_ERR_ARG, "a flow velocity needs water");
   else if (!c->water && c->buoyancy)
     fail(b, TSG_ERR_ARG, "buoyancy needs water");
