@@ -1,6 +1,6 @@
 # Benchmarks (option TSG_BUILD_BENCH; `make bench` builds build-bench in Release and runs
 # bench/run.sh). They link the static library and may include private headers from src/.
-set(TSG_BENCH_PROGRAMS bench_scale bench_ex1)
+set(TSG_BENCH_PROGRAMS bench_scale bench_ex1 bench_fixed_step)
 # The programs (and headers) that measure internals on purpose: they alone may include
 # private headers of src/ (tests/cli/public_headers.sh checks every other bench file).
 set(TSG_BENCH_INTERNAL bench_scale bench_ex1 bench_common mujoco_compare)

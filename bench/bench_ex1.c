@@ -3,7 +3,7 @@
  *
  *   bench_ex1 [--model FILE] [--target M] [--repeats N] [--methods dp45,verner65,...]
  *
- * A reference run (Fehlberg 7(8), rtol 1e-12, atol 1e-14) gives nodes 4–6 every 0.01 s;
+ * A reference run (Dormand-Prince 5(4), rtol 1e-12, atol 1e-14) gives nodes 4–6 every 0.01 s;
  * a second one with Dormand–Prince at the same tolerances bounds the reference's own
  * error. Then, per method, rtol runs over 10^(-k/2) from 1e-3 down (atol = rtol/100, the
  * model file's ratio) until the largest distance of nodes 4–6 from the reference at the
@@ -27,12 +27,11 @@ static const struct {
   const char *name;
   tsg_method method;
 } methods[] = {{"dp45", TSG_METHOD_DP45},
-               {"verner65", TSG_METHOD_VERNER65},
-               {"fehlberg78", TSG_METHOD_FEHLBERG78}};
+               {"verner65", TSG_METHOD_VERNER65}};
 
 int main(int argc, char **argv) {
   const char *path = TSG_SOURCE_DIR "/tests/cli/data/prism_water.yaml";
-  const char *which = "dp45,verner65,fehlberg78";
+  const char *which = "dp45,verner65";
   double target = 1e-6;
   int repeats = 7;
   for (int i = 1; i < argc; i++) {
@@ -70,18 +69,19 @@ int main(int argc, char **argv) {
   tsg_model_sim_options(m, &o);
   o.t_end = t[NT - 1];
   o.max_steps = 100000000L;
-  o.method = TSG_METHOD_FEHLBERG78;
+  o.method = TSG_METHOD_DP45;
   o.rtol = 1e-12;
   o.atol = 1e-14;
   long steps = 0;
   double wref = bench_trajectory(m, &o, t, NT, NODE_LO, NODE_HI, ref, &steps);
   if (wref < 0) return 1;
-  o.method = TSG_METHOD_DP45;
+  /* the check: verner65 (order 6) at the same tolerances */
+  o.method = TSG_METHOD_VERNER65;
   if (bench_trajectory(m, &o, t, NT, NODE_LO, NODE_HI, chk, NULL) < 0) return 1;
   double amp = 0;
   for (long k = 0; k < npts; k++)
     amp = fmax(amp, bench_max_dist(ref + 3 * k, ref + 3 * (k % 3), 1));
-  printf("reference,fehlberg78,1e-12,1e-14,%.3g,%ld,%.4f\n", bench_max_dist(ref, chk, npts), steps,
+  printf("reference,dp45,1e-12,1e-14,%.3g,%ld,%.4f\n", bench_max_dist(ref, chk, npts), steps,
          wref);
   printf("motion,nodes %d-%d,largest distance from their t = 0.01 s positions %.4g m\n", NODE_LO,
          NODE_HI, amp);

@@ -53,6 +53,7 @@ else T3K=$("$BIN/bench_scale" tower2 3000 --warmup 0 --sim-time 1); fi
 # ---- 3. Ex. 1 in water at 1e-6 m -------------------------------------------------------
 EX1=$OUT/ex1.csv
 "$BIN/bench_ex1" --repeats 7 >"$EX1"
+FIXED=$("$BIN/bench_fixed_step" "$SRC" 2>&1) || FIXED="bench_fixed_step failed: $FIXED"
 
 # ---- 4. MuJoCo side by side ------------------------------------------------------------
 MJ=""
@@ -124,7 +125,7 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
   echo
   echo "## The paper's Ex. 1 in water: 5 s at 1e-6 m on nodes 4–6"
   echo
-  grep '^reference\|^motion\|^rcond' "$EX1" | awk -F, '/^reference/ { printf "Reference: Fehlberg 7(8), rtol 1e-12, atol 1e-14 (%d steps); Dormand-Prince at the same tolerances differs from it by %s m.\n", $6, $5 }
+  grep '^reference\|^motion\|^rcond' "$EX1" | awk -F, '/^reference/ { printf "Reference: Dormand-Prince 5(4), rtol 1e-12, atol 1e-14 (%d steps); Verner 6(5) at the same tolerances differs from it by %s m.\n", $6, $5 }
       /^motion/ { printf "Motion of nodes 4-6: %s.\n", $3 }
       /^rcond/ { printf "Conditioning at t = 0 (tsgi_dyn_rcond, 1-norm estimates): %s, %s, i.e. %s and %s.\n", $2, $3, $4, $5 }'
   echo
@@ -136,6 +137,12 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
   echo
   echo '```'
   awk -F, '$1 == "scan" { printf "%-10s %-9s %-9s %6d %8.4f\n", $2, $3, $5, $6, $7 }' "$EX1"
+  echo '```'
+  echo
+  echo "## Fixed steps (tsg_sim_step, rk4 and verlet) on Ex. 1 in water against dp45"
+  echo
+  echo '```'
+  echo "$FIXED"
   echo '```'
   if [ -n "$MJ" ]; then
     echo
