@@ -232,25 +232,36 @@ static void damping(const lin *L, const int *idx, int r, tsg_mode *modes) {
     }
   }
   if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', N, C, N, wr, wi, NULL, 1, VR, N)) goto done;
+  /* defaults: the modal approximation ζ = −(Y⁺BY)_kk / (2ω_k), then the companion's
+     eigenvalues, each matched to the not yet matched mode of its largest component */
+  char *taken = calloc((size_t)r, 1);
+  if (!taken) goto done;
+  for (int k = 0; k < r; k++) {
+    double w0 = 2 * TSG_PI * modes[k].frequency_hz, z = -rhs[(size_t)(r + k) * dof + k] / (2 * w0);
+    modes[k].damping_ratio = z;
+    modes[k].damped_frequency_hz = z < 1 ? modes[k].frequency_hz * sqrt(1 - z * z) : 0.0;
+  }
   for (int e = 0; e < N; e++) {
     if (wi[e] < 0) continue;
-    int best = 0;
+    int best = -1;
     double bv = -1;
     for (int k = 0; k < r; k++) { /* z part of the eigenvector */
+      if (wi[e] > 0 && taken[k]) continue;
       double re = VR[(size_t)e * N + k], im = wi[e] > 0 ? VR[(size_t)(e + 1) * N + k] : 0.0;
       if (hypot(re, im) > bv) bv = hypot(re, im), best = k;
     }
-    double mag = hypot(wr[e], wi[e]);
+    if (best < 0 || (wi[e] == 0 && taken[best])) continue; /* the second of a real pair */
+    double mag = hypot(wr[e], wi[e]), w0 = 2 * TSG_PI * modes[best].frequency_hz;
+    taken[best] = 1;
     if (wi[e] > 0) {
       modes[best].damping_ratio = mag > 0 ? -wr[e] / mag : 0.0;
       modes[best].damped_frequency_hz = wi[e] / (2 * TSG_PI);
-    } else { /* overdamped: a real pair */
-      double w0 = 2 * TSG_PI * modes[best].frequency_hz;
-      modes[best].damping_ratio =
-          w0 > 0 ? fmax(modes[best].damping_ratio, (w0 * w0 / -wr[e] - wr[e]) / (2 * w0)) : 0.0;
+    } else if (w0 > 0) { /* overdamped: λ1 λ2 = ω0², ζ = −(λ1 + λ2)/(2ω0) */
+      modes[best].damping_ratio = (w0 * w0 / -wr[e] - wr[e]) / (2 * w0);
       modes[best].damped_frequency_hz = 0.0;
     }
   }
+  free(taken);
 done:
   free(Y);
   free(AY);
