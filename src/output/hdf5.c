@@ -10,7 +10,8 @@
 
 #include "output/output_impl.h"
 
-#define H5_CHUNK_BYTES ((size_t)64 * 1024) /* target size of a chunk */
+#define H5_CHUNK_BYTES ((size_t)16 * 1024) /* target size of a chunk */
+#define H5_DEFLATE_MAX ((size_t)64 * 1024) /* rows above this are not compressed */
 
 struct tsgo_h5 {
   hid_t file;
@@ -52,8 +53,12 @@ static hid_t make_series(hid_t file, const char *path, int rank, const hsize_t *
   hid_t space = H5Screate_simple(rank + 1, cur, max);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, rank + 1, chunk);
-  H5Pset_shuffle(dcpl);
-  H5Pset_deflate(dcpl, 1);
+  /* deflate runs at some 50-100 MB/s: a row of 30,000 bars (2.9 MB) would cost several
+     right-hand sides (bench/bench_output.c), so large rows are stored as they are */
+  if (row_bytes <= H5_DEFLATE_MAX) {
+    H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, 1);
+  }
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
   hid_t ds = H5Dcreate2(file, path, H5T_NATIVE_DOUBLE, space, lcpl, dcpl, H5P_DEFAULT);
@@ -202,7 +207,7 @@ static int append(hid_t ds, hsize_t row, const double *v) {
 }
 
 tsg_status tsgo_h5_write(tsgo_h5 *h, const tsgo_rows *r, char *err, size_t n) {
-  int bad = append(h->time, h->rows, &r->t);
+  int bad = 0; /* /time last: a killed run's /time never runs ahead of the data */
   for (int qi = 0; qi < TSGO_NQ && !bad; qi++) {
     if (!(r->q & tsgo_quantities[qi].bit) || !r->count[qi]) continue;
     if (tsgo_quantities[qi].member == 'e')
@@ -211,6 +216,7 @@ tsg_status tsgo_h5_write(tsgo_h5 *h, const tsgo_rows *r, char *err, size_t n) {
     else
       bad = append(h->ds[qi], h->rows, r->val[qi]);
   }
+  if (!bad) bad = append(h->time, h->rows, &r->t);
   if (bad || H5Fflush(h->file, H5F_SCOPE_LOCAL) < 0) {
     snprintf(err, n, "%s: cannot write row %llu", h->path, (unsigned long long)h->rows + 1);
     return TSG_ERR_IO;

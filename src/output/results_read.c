@@ -46,12 +46,12 @@ static int read_h5(const char *path, tsg_results *r, char *err, size_t n) {
   r->tension = h5_read(f, "/strings/tension", H5T_NATIVE_DOUBLE, sizeof(double), ds);
   r->string_ids = h5_read(f, "/strings/id", H5T_NATIVE_INT, sizeof(int), dsi);
   H5Fclose(f);
-  if (!r->t || !r->xyz || !r->node_ids || dp[0] != dt[0] || dp[1] != di[0])
-    return fail(err, n, "%s: no /time, /nodes/position and /nodes/id of the same length", path);
-  r->rows = (int)dt[0];
+  if (!r->t || !r->xyz || !r->node_ids || dp[0] < dt[0] || dp[1] != di[0])
+    return fail(err, n, "%s: no /time, /nodes/position and /nodes/id that agree", path);
+  r->rows = (int)dt[0]; /* /time is written last: a killed run's rows up to it are whole */
   r->nodes = (int)dp[1];
   if (r->vel && dv[1] != dp[1]) free(r->vel), r->vel = NULL;
-  if (r->tension && r->string_ids && ds[1] == dsi[0] && ds[0] == dt[0]) {
+  if (r->tension && r->string_ids && ds[1] == dsi[0] && ds[0] >= dt[0]) {
     r->strings = (int)ds[1];
   } else {
     free(r->tension), free(r->string_ids);
