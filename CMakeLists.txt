@@ -160,6 +160,12 @@ endforeach()
 if(TARGET output_test_output) # the test reads results.h5 itself
   target_link_libraries(output_test_output PRIVATE PkgConfig::HDF5)
 endif()
+if(TSG_BUILD_BENCH) # an HDF5 row against a right-hand side (public API only)
+  add_executable(bench_output bench/bench_output.c)
+  target_compile_options(bench_output PRIVATE ${TSG_WARN})
+  target_compile_definitions(bench_output PRIVATE _POSIX_C_SOURCE=200809L)
+  target_link_libraries(bench_output PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS} PkgConfig::HDF5)
+endif()
 install(FILES include/tsgflow_output.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # ---- end outputs ----
 # ---- bindings (H8): Python package, Octave/MATLAB MEX gateway ----
