@@ -90,7 +90,8 @@ add_subdirectory(plot)
 # ---- command line ----
 file(GLOB TSG_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
 add_executable(tsgflow ${TSG_CLI_SOURCES})
-target_include_directories(tsgflow PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/cli)
+# the command line is a client of the public headers (include/, via the libraries) only
+target_include_directories(tsgflow PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 target_compile_options(tsgflow PRIVATE ${TSG_WARN})
 target_compile_definitions(tsgflow PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(tsgflow PRIVATE tsgflow_plot_static tsgflow_static ${TSG_PRIVATE_LIBS})

@@ -8,7 +8,10 @@
 /// files.
 ///
 /// Conventions:
-/// - every entry point returns a ::tsg_status; the library never prints and never exits;
+/// - calls that can fail return a ::tsg_status, and each says which in its @return list;
+///   the getters of names, messages and versions return static strings, tsg_sim_time()
+///   a number and the destroy calls nothing; the library never prints and never exits;
+/// - thread model: see "Thread model" in the Simulation section;
 /// - objects are opaque; whoever creates an object destroys it, and `destroy(&p)` sets
 ///   `p` to NULL (a NULL handle is accepted and ignored);
 /// - creation parameters are plain structs filled by a `tsg_default_*()` function.
@@ -64,7 +67,8 @@ typedef enum {
 #undef TSG_X_ENUM
 } tsg_status;
 
-/// Static message for a status (never NULL).
+/// Message of a status.
+/// @return a static string; "unknown status" for a value not in the table (never NULL).
 TSG_API const char *tsg_status_string(tsg_status status);
 
 /// Library version string "MAJOR.MINOR.PATCH" of the library linked (never NULL); equal

@@ -88,12 +88,16 @@ typedef struct {
 } tsg_figure;
 
 /// Draw a figure of stacked panels into the PNG file @p path.
+/// @return TSG_OK; TSG_ERR_ARG (bad arguments), TSG_ERR_NOMEM, TSG_ERR_IO (file or PLplot
+/// failure), with a one-line reason in @p err.
 TSG_PLOT_API tsg_status tsg_plot_figure(const char *path, const tsg_figure *fig, char *err,
                                         size_t err_size);
 
 /// Several series against time, one panel per component (e.g. x, y, z of nodes 4, 5, 6).
 /// @p data holds n_series × n_panels × n_t values: series s, panel p, time k at
 /// data[(s * n_panels + p) * n_t + k]. @p labels has n_series legend texts (may be NULL).
+/// @return TSG_OK; TSG_ERR_ARG (bad arguments), TSG_ERR_NOMEM, TSG_ERR_IO (file or PLplot
+/// failure), with a one-line reason in @p err.
 TSG_PLOT_API tsg_status tsg_plot_series(const char *path, const char *title,
                                         const char *const *ylabels, int n_panels, const double *t,
                                         int n_t, int n_series, const double *data,
@@ -116,10 +120,15 @@ typedef struct {
   int n_b;
   const double *data_b;
 } tsg_overlay;
+/// Draw an overlay of two runs into the PNG file @p path.
+/// @return TSG_OK; TSG_ERR_ARG (bad arguments), TSG_ERR_NOMEM, TSG_ERR_IO (file or PLplot
+/// failure), with a one-line reason in @p err.
 TSG_PLOT_API tsg_status tsg_plot_series_overlay(const char *path, const tsg_overlay *ov, char *err,
                                                 size_t err_size);
 
 /// Several series on one logarithmic panel (errors): series s at data[s * n_t + k].
+/// @return TSG_OK; TSG_ERR_ARG (bad arguments), TSG_ERR_NOMEM, TSG_ERR_IO (file or PLplot
+/// failure), with a one-line reason in @p err.
 TSG_PLOT_API tsg_status tsg_plot_log_series(const char *path, const char *title, const char *ylabel,
                                             const double *t, int n_t, int n_series,
                                             const double *data, const char *const *labels,
@@ -143,6 +152,8 @@ typedef struct {
 } tsg_structure_views;
 
 /// Time-lapse 3D views: bars thick black, strings thin red, ground grey, flow blue.
+/// @return TSG_OK; TSG_ERR_ARG (bad arguments), TSG_ERR_NOMEM, TSG_ERR_IO (file or PLplot
+/// failure), with a one-line reason in @p err.
 TSG_PLOT_API tsg_status tsg_plot_structure_3d(const char *path, const char *title,
                                               const tsg_structure_views *views, char *err,
                                               size_t err_size);
@@ -175,6 +186,7 @@ typedef struct {
 /// TSG_ERR_IO if the file cannot be read and TSG_ERR_INPUT if it breaks the contract,
 /// with "FILE:LINE: message" in @p err (may be NULL). A file with a header but no complete
 /// row is an error too.
+/// @return TSG_OK; TSG_ERR_ARG (NULL pointer), TSG_ERR_IO, TSG_ERR_INPUT, TSG_ERR_NOMEM.
 TSG_PLOT_API tsg_status tsg_trajectory_read(const char *path, tsg_trajectory *out, char *err,
                                             size_t err_size);
 
@@ -239,6 +251,7 @@ typedef struct {
 /// TSG_ERR_INPUT when the model or the second run does not match the run, TSG_ERR_IO when
 /// a figure cannot be written; @p err (may be NULL) gets a one-line reason. Figures
 /// written before a failure are listed in @p res.
+/// @return TSG_OK, TSG_ERR_ARG, TSG_ERR_INPUT, TSG_ERR_IO, TSG_ERR_NOMEM.
 TSG_PLOT_API tsg_status tsg_plot_run(const tsg_run_plot *req, tsg_run_plot_result *res, char *err,
                                      size_t err_size);
 
@@ -247,18 +260,35 @@ TSG_PLOT_API tsg_status tsg_plot_run(const tsg_run_plot *req, tsg_run_plot_resul
 /// position it is fixed at (3 doubles: `at` if given, else its initial position). Arrays
 /// (any may be NULL) hold @p cap entries; *count receives the number of fixed nodes, which
 /// may exceed @p cap.
+/// @return TSG_OK; TSG_ERR_ARG (NULL model or count); TSG_ERR_INPUT (a fix constraint names
+/// no node of the model); TSG_ERR_NOMEM.
 TSG_PLOT_API tsg_status tsg_plot_fixed_nodes(const tsg_model *model, int *nodes, unsigned *axes,
                                              double *at, int cap, int *count);
 
 /// Bar length errors |‖n_j − n_i‖ − l(0)| (m) of every bar at every row of @p tr:
 /// out[b * n_rows + k] for bar b. @p out holds bars × n_rows doubles.
+/// @return TSG_OK; TSG_ERR_ARG (NULL pointer); TSG_ERR_INPUT (the model does not match the
+/// run); TSG_ERR_NOMEM.
 TSG_PLOT_API tsg_status tsg_plot_bar_length_errors(const tsg_model *model, const tsg_trajectory *tr,
                                                    double *out);
 
 /// Distances (m) of the fixed nodes from their fixed positions, over their fixed axes:
 /// out[f * n_rows + k] for the f-th node of tsg_plot_fixed_nodes().
+/// @return as tsg_plot_bar_length_errors().
 TSG_PLOT_API tsg_status tsg_plot_fixed_node_errors(const tsg_model *model, const tsg_trajectory *tr,
                                                    double *out);
+
+
+/* ---- Animation frames (H6, issue #13 §4: plot/animate.c) ---------------------------- */
+/// Draw one PNG per row of @p r (tsg_results_read()) of model @p m into the files named by
+/// the printf pattern @p pattern (one %d for the 0-based row), @p width × @p height pixels,
+/// in view @p view ('x', 'y', 'z' along that axis, 'i' isometric) with limits that frame
+/// the whole motion: bars thick, strings coloured by tension, slack strings dashed, the
+/// ground, the time on each frame.
+/// @return TSG_OK; TSG_ERR_ARG (message in @p err).
+TSG_PLOT_API tsg_status tsg_plot_animation_frames(const tsg_model *m, const tsg_results *r,
+                                             const char *pattern, char view, int width,
+                                             int height, char *err, size_t err_size);
 
 #ifdef __cplusplus
 }

@@ -18,6 +18,7 @@
  * Errors: the first one wins and becomes the single line
  * "FILE:LINE:COL: error: MESSAGE" in the caller's buffer.
  */
+#include "core/cnum.h"
 #include "io/prescan.h"
 #include "tsgflow.h"
 
@@ -1529,11 +1530,13 @@ tsg_status tsg_model_load(const char *path, tsg_model **out, char *err, size_t e
   if (read_all(&L, &buf, &len)) return L.st;
 
   /* numbers are read with strtod: make its decimal point '.', whatever the caller's
-     locale (per thread, so other threads are not affected) */
-  locale_t cloc = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
-  locale_t prev = cloc ? uselocale(cloc) : (locale_t)0;
+     locale (per thread, so other threads are not affected; src/core/cnum.h) */
+  tsgi_c_numeric cloc;
+  if (tsgi_c_numeric_begin(&cloc)) fail_pos(&L, TSG_ERR_NOMEM, 0, 0, "out of memory");
 
-  if (!check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path))) {
+  /* --set overrides (overrides.c) change the tree before the schema walk checks it */
+  if (!L.st && !check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path)) &&
+      !(ov && (L.st = tsgi_overrides_apply(ov, &L.root)) != TSG_OK)) {
     tsg_status st = tsg_model_create(&L.m);
     if (st)
       fail_pos(&L, st, 0, 0, "%s", st == TSG_ERR_NOMEM ? "out of memory" : tsg_status_string(st));
@@ -1549,10 +1552,7 @@ tsg_status tsg_model_load(const char *path, tsg_model **out, char *err, size_t e
     }
   }
 
-  if (cloc) {
-    uselocale(prev);
-    freelocale(cloc);
-  }
+  tsgi_c_numeric_end(&cloc);
   free(buf);
   arena_free(&L);
   if (L.st) {
