@@ -174,4 +174,17 @@ add_subdirectory(python)
 if(EXISTS ${PROJECT_SOURCE_DIR}/octave/CMakeLists.txt)
   add_subdirectory(octave)
 endif()
+# sweeps under mpirun: the helper tsgflow-mpi (cli/sweep.c with TSG_SWEEP_MPI), so that
+# tsgflow itself never links MPI; `tsgflow sweep` hands over to it when started by mpirun
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  add_executable(tsgflow-mpi cli/sweep.c)
+  target_compile_options(tsgflow-mpi PRIVATE ${TSG_WARN})
+  target_compile_definitions(tsgflow-mpi PRIVATE TSG_SWEEP_MPI _POSIX_C_SOURCE=200809L)
+  target_link_libraries(tsgflow-mpi PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS} MPI::MPI_C)
+  add_dependencies(tsgflow tsgflow-mpi)
+  install(TARGETS tsgflow-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+else()
+  message(STATUS "tsgflow: no MPI (libopenmpi-dev): sweeps run in local processes only")
+endif()
 # ---- end bindings ----

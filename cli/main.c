@@ -18,6 +18,7 @@ static void usage(FILE *f) {
              "  generate KIND [...]         write a model file (prism, tower, icosahedron, ...)\n"
              "  paper [-o DIR]              run the paper's numerical study with figures\n"
              "  plot DIR                    draw the figures of a run\n"
+             "  sweep SWEEP.yaml -o DIR     run a parameter sweep (-j N workers, or mpirun)\n"
              "  prestress MODEL [--json F]  self-stress states, mechanisms, feasible prestress\n"
              "  equilibrium MODEL [-o OUT]  static equilibrium (Newton); writes the model there\n"
              "  modes MODEL [--json F]      frequencies, damping, shapes about the equilibrium\n"
@@ -69,7 +70,7 @@ int main(int argc, char **argv) {
               {"generate", cmd_generate},   {"paper", cmd_paper},
               {"plot", cmd_plot},           {"prestress", cmd_statics}, /* statics: cli/statics.c */
               {"equilibrium", cmd_statics}, {"modes", cmd_statics},
-              {"formfind", cmd_statics}};
+              {"formfind", cmd_statics},    {"sweep", cmd_sweep}}; /* sweep: cli/sweep.c (H8) */
   for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
     if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
   fprintf(stderr, "tsgflow: unknown command '%s' (try tsgflow --help)\n", cmd);
