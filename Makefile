@@ -65,6 +65,13 @@ FUZZ_SECONDS ?= 60
 fuzz: deps
 	@bash fuzz/run.sh $(FUZZ_SECONDS)
 
+# Deliberate physics mutations (sign and factor of each fluid term, the added mass, the
+# Munk moment, the ground, the string damping), one at a time on a copy of the tree; fails
+# if any survives the test suite (tests/mutate/run.sh; not part of CI, H4).
+.PHONY: mutate
+mutate:
+	@bash tests/mutate/run.sh $(CURDIR)
+
 format:
 	@clang-format -i $$(git ls-files '*.c' '*.h')
 

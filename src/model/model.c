@@ -585,15 +585,11 @@ static tsg_status validate_items(tsg_model *m) {
                              "fluid: added_mass_model must be crossflow, kirchhoff, morison or "
                              "paper, got %d",
                              (int)f->added_mass_model);
-    if (f->has_surface && !isfinite(f->surface))
-      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface", "fluid: surface is not finite");
-    if ((unsigned)f->added_mass_model > TSG_ADDED_MASS_PAPER)
-      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "added_mass_model",
-                             "fluid: added_mass_model must be crossflow, kirchhoff, morison or "
-                             "paper, got %d",
-                             (int)f->added_mass_model);
-    if (f->has_surface && !isfinite(f->surface))
-      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface", "fluid: surface is not finite");
+    if (f->has_surface)
+      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface",
+                             "fluid: surface (partial immersion, issue #10 §2) is not "
+                             "implemented in this version; leave it out (the fluid fills "
+                             "space)");
     if (f->flow == TSG_FLOW_SHEAR &&
         !(f->shear_height > 0 && isfinite(f->shear_height) && isfinite(f->shear_z0)))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "shear",

@@ -5,7 +5,9 @@
  * - a bar in a current: the dissipation never decreases and stays >= 0 while the current
  *   does positive work on the bar;
  * - a string of diameter d across a uniform current gets cp ρ/2 l d U² (half at each end),
- *   none above a free surface. */
+ *   a free surface is refused (not implemented). */
+#include <string.h>
+
 #include "tsg_test.h"
 #include "tsgflow.h"
 
@@ -86,7 +88,7 @@ static void test_dissipation_in_a_current(void) {
  * their base nodes by a slack string along y of diameter d: the string's drag along x,
  * cp ρ/2 l d U², is shared by the two bars: each end node's bar accelerates along its axis
  * at F/(2 mb) (an axial force has no added mass and no moment). */
-static double string_drag_accel(double surface, int has_surface, double *F) {
+static double string_drag_accel(double *F) {
   const double U = 1.5, d = 0.003, l = 0.4, mb = 0.5;
   tsg_model *m = NULL;
   tsg_model_create(&m);
@@ -104,7 +106,6 @@ static double string_drag_accel(double surface, int has_surface, double *F) {
   tsg_model_add_string(m, &s);
   tsg_fluid_def f = tsg_default_fluid();
   f.enabled = 1, f.velocity[0] = U;
-  f.has_surface = has_surface, f.surface = surface;
   tsg_model_set_fluid(m, &f);
   CHECK_OK(tsg_model_finalize(m));
   tsg_sim *sim = NULL;
@@ -118,13 +119,28 @@ static double string_drag_accel(double surface, int has_surface, double *F) {
 }
 
 static void test_string_drag(void) {
-  double F, got = string_drag_accel(0, 0, &F);
+  double F, got = string_drag_accel(&F);
   MEASURE("string across a 1.5 m/s current: drag (N)", got);
   /* 1e-7: the bars' Taylor friction √(ρ µ d ‖vn‖) sees the rounding of vn = H v (~1e-16
      m/s) as ~1e-8 N */
   CHECK_REL(got, F, 1e-7);
-  got = string_drag_accel(-0.1, 1, &F); /* the string is above the surface */
-  CHECK_NEAR(got, 0.0, 1e-7);
+  /* a free surface is refused until partial immersion exists (issue #10 §2) */
+  tsg_model *m = NULL;
+  tsg_model_create(&m);
+  tsg_fluid_def f = tsg_default_fluid();
+  f.enabled = 1, f.has_surface = 1, f.surface = 0;
+  tsg_model_set_fluid(m, &f);
+  double x1[3] = {0, 0, 0}, x2[3] = {1, 0, 0};
+  tsg_model_add_node(m, x1, NULL);
+  tsg_model_add_node(m, x2, NULL);
+  tsg_bar_def b = tsg_default_bar();
+  b.nodes[0] = 1, b.nodes[1] = 2;
+  tsg_model_add_bar(m, &b);
+  CHECK(tsg_model_finalize(m) == TSG_ERR_INPUT);
+  const char *field = NULL;
+  tsg_model_error_site(m, NULL, NULL, &field);
+  CHECK(field && !strcmp(field, "surface"));
+  tsg_model_destroy(&m);
 }
 
 int main(void) {
