@@ -952,11 +952,24 @@ static const char *const sim_names[] = {"t_end",    "output_dt", "method",  "rto
                                         "atol",     "solver",    "project", "max_steps",
                                         "min_step", "max_drift"};
 enum { O_TEND, O_DT, O_METHOD, O_RTOL, O_ATOL, O_SOLVER, O_PROJECT, O_STEPS, O_MIN, O_DRIFT, O_N };
-static const char *const method_names[] = {"dp45", "verner65", "fehlberg78", "bdf"};
-static const char *const solver_names[] = {"auto", "lu", "pi", "sparse"};
+/* The method and solver names of the one table (src/core/names.c); at most 16 of each. */
+static int method_names(const char **names) {
+  int n = 0;
+  while (n < 16 && tsg_method_name((tsg_method)n))
+    names[n] = tsg_method_name((tsg_method)n), n++;
+  return n;
+}
+static int solver_names(const char **names) {
+  int n = 0;
+  while (n < 16 && tsg_solver_name((tsg_solver)n))
+    names[n] = tsg_solver_name((tsg_solver)n), n++;
+  return n;
+}
 
 static int load_simulation(loader *L, const ynode *v) {
   L->item = "simulation", L->index = 0;
+  const char *mnames[16], *snames[16];
+  const int nm = method_names(mnames), nsv = solver_names(snames);
   const ynode *f[O_N];
   tsg_sim_options o = tsg_default_sim_options();
   int method = (int)o.method, solver = (int)o.solver;
@@ -965,10 +978,10 @@ static int load_simulation(loader *L, const ynode *v) {
       map_keys(L, v, NULL, sim_names, O_N, f, NULL) ||
       (f[O_TEND] && get_num(L, f[O_TEND], "t_end", &o.t_end)) ||
       (f[O_DT] && get_num(L, f[O_DT], "output_dt", &o.output_dt)) ||
-      (f[O_METHOD] && get_enum(L, f[O_METHOD], "method", method_names, 4, &method)) ||
+      (f[O_METHOD] && get_enum(L, f[O_METHOD], "method", mnames, nm, &method)) ||
       (f[O_RTOL] && get_num(L, f[O_RTOL], "rtol", &o.rtol)) ||
       (f[O_ATOL] && get_num(L, f[O_ATOL], "atol", &o.atol)) ||
-      (f[O_SOLVER] && get_enum(L, f[O_SOLVER], "solver", solver_names, 4, &solver)) ||
+      (f[O_SOLVER] && get_enum(L, f[O_SOLVER], "solver", snames, nsv, &solver)) ||
       (f[O_PROJECT] && get_bool(L, f[O_PROJECT], "project", &o.project)) ||
       (f[O_STEPS] &&
        get_int(L, f[O_STEPS], "max_steps", "a whole number", LONG_MIN, LONG_MAX, &steps)) ||
@@ -1535,8 +1548,7 @@ tsg_status tsg_model_load(const char *path, tsg_model **out, char *err, size_t e
   if (tsgi_c_numeric_begin(&cloc)) fail_pos(&L, TSG_ERR_NOMEM, 0, 0, "out of memory");
 
   /* --set overrides (overrides.c) change the tree before the schema walk checks it */
-  if (!L.st && !check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path)) &&
-      !(ov && (L.st = tsgi_overrides_apply(ov, &L.root)) != TSG_OK)) {
+  if (!L.st && !check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path))) {
     tsg_status st = tsg_model_create(&L.m);
     if (st)
       fail_pos(&L, st, 0, 0, "%s", st == TSG_ERR_NOMEM ? "out of memory" : tsg_status_string(st));

@@ -12,4 +12,4 @@ strings:
   - {nodes: [1, 3], stiffness: 100}
   - {nodes: [2, 4], stiffness: 100, damping: 0.1}
 simulation:
-  method: rk4
+  method: ode45
