@@ -12,6 +12,7 @@ int cmd_run(int argc, char **argv);      /* cli/run.c */
 int cmd_generate(int argc, char **argv); /* cli/generate.c */
 int cmd_paper(int argc, char **argv);    /* cli/paper.c */
 int cmd_plot(int argc, char **argv);     /* cli/plot.c */
+int cmd_animate(int argc, char **argv);  /* cli/animate.c (H6) */
 int cmd_sweep(int argc, char **argv);    /* cli/sweep.c (H8) */
 int cmd_statics(int argc, char **argv);  /* cli/statics.c: prestress equilibrium formfind modes */
 

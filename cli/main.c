@@ -70,7 +70,8 @@ int main(int argc, char **argv) {
               {"generate", cmd_generate},   {"paper", cmd_paper},
               {"plot", cmd_plot},           {"prestress", cmd_statics}, /* statics: cli/statics.c */
               {"equilibrium", cmd_statics}, {"modes", cmd_statics},
-              {"formfind", cmd_statics},    {"sweep", cmd_sweep}}; /* sweep: cli/sweep.c (H8) */
+              {"formfind", cmd_statics},    {"sweep", cmd_sweep},
+              {"animate", cmd_animate}}; /* sweep: cli/sweep.c (H8); animate: cli/animate.c (H6) */
   for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
     if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
   fprintf(stderr, "tsgflow: unknown command '%s' (try tsgflow --help)\n", cmd);
