@@ -10,7 +10,9 @@ def generate(kind, **options):
     ``tsgflow generate KIND`` options with '-' written '_' (docs/generators.md)."""
     if not hasattr(_tsgflow, "generate"):
         raise NotImplementedError(
-            "tsgflow.generate: this build has no public generators (include/tsgflow_generators.h)")
+            "tsgflow.generate: the public generators (include/tsgflow_generators.h) are not "
+            "wrapped in this version; write the model with `tsgflow generate KIND -o FILE` and "
+            "tsgflow.load(FILE)")
     from . import Model
     c, text = _tsgflow.generate(kind, options)
     return Model(_c=c, _text=text, _name="<generate %s>" % kind)

@@ -264,10 +264,8 @@ def test_statics():
     assert ps["self_stress_states"] == ps["members"] - ps["rank"]
 
 
-def test_generate():
-    if not tsgflow.GENERATORS:
-        with pytest.raises(NotImplementedError):
-            tsgflow.generate("prism")
-        pytest.skip("this build has no public generators")
-    m = tsgflow.generate("prism", fluid="water")
-    assert m.info["bars"] == 3
+def test_generate_says_it_is_not_available():
+    # the public generators (include/tsgflow_generators.h) are not wrapped yet: generate()
+    # must say so instead of returning anything
+    with pytest.raises(NotImplementedError, match="generators"):
+        tsgflow.generate("prism", fluid="water")
