@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "io/output.h"
+#include "tsgflow_output.h"
 
 #define LOCK_NAME "tsgflow.lock"
 /* room kept in summary.json for the final summary when the disk fills up */
@@ -326,6 +326,21 @@ typedef struct {
   const char *model, *hash;
 } running_info;
 
+/* A JSON string literal (escaped; NULL as ""). */
+static void json_string(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; s && *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\')
+      fprintf(f, "\\%c", c);
+    else if (c < 0x20)
+      fprintf(f, "\\u%04x", c);
+    else
+      fputc(c, f);
+  }
+  fputc('"', f);
+}
+
 static int running_fill(FILE *f, void *ctx) {
   const running_info *r = ctx;
   char when[32] = "";
@@ -335,11 +350,15 @@ static int running_fill(FILE *f, void *ctx) {
   fputs("{\n  \"format\": \"tsgflow-summary/1\",\n  \"status\": \"running\",\n"
         "  \"reason\": null,\n  \"model\": ",
         f);
-  tsgi_json_string(f, r->model);
+  json_string(f, r->model);
   fputs(",\n  \"model_hash\": ", f);
-  tsgi_json_string(f, r->hash);
+  json_string(f, r->hash);
   fprintf(f, ",\n  \"pid\": %ld,\n  \"started\": \"%s\",\n  \"version\": \"%s\"\n}\n",
           (long)getpid(), when, tsg_version());
+  /* padded with blanks to SUMMARY_RESERVE bytes: room for the final summary in place */
+  for (long k = ftell(f); k >= 0 && k < SUMMARY_RESERVE - 1; k++)
+    fputc(' ', f);
+  fputc('\n', f);
   return ferror(f) ? -1 : 0;
 }
 
@@ -354,7 +373,7 @@ int cli_rundir_begin(cli_rundir *d, const char *model, int resume, char hash[32]
   if (rc) return rc;
   char *path = cli_rundir_path(d, "summary.json");
   running_info r = {model, hash};
-  int e = path ? tsgi_write_reserved(path, running_fill, &r, SUMMARY_RESERVE) : ENOMEM;
+  int e = path ? tsg_write_atomic(path, running_fill, &r) : ENOMEM;
   if (e)
     fprintf(stderr, "%s: error: cannot write: %s\n", cli_escaped(path ? path : d->dir),
             strerror(e));
@@ -381,7 +400,7 @@ int cli_rundir_copy_model(const cli_rundir *d, const char *model) {
   char *path = cli_rundir_path(d, "model.yaml");
   int e = !path                        ? ENOMEM
           : cli_same_file(path, model) ? 0
-                                       : tsgi_write_atomic(path, copy_fill, (void *)model);
+                                       : tsg_write_atomic(path, copy_fill, (void *)model);
   free(path);
   if (e) errno = e;
   return e ? -1 : 0;
