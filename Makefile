@@ -78,10 +78,12 @@ format:
 format-check:
 	@clang-format --dry-run -Werror $$(git ls-files '*.c' '*.h')
 
-# ---- bindings (H8): the Python package in $(BUILD)/python ----
-.PHONY: python
+# ---- bindings (H8): the Python package in $(BUILD)/python, the MEX file in $(BUILD)/octave ----
+.PHONY: python octave
 python: build
 	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 -c 'import tsgflow; print("tsgflow", tsgflow.__version__, "importable from $(BUILD)/python")'
+octave: build
+	@cmake --build $(BUILD) --target tsgflow_octave && ls $(BUILD)/octave/*.mex
 # ---- end bindings ----
 
 clean:
