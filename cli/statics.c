@@ -95,19 +95,32 @@ static int parse_pos(const char *cmd, const char *opt, const char *s, double *ou
 
 typedef struct {
   const char *model, *json, *out, *dir;
+  FILE *report; /* the human report: stdout, or stderr when the JSON goes to stdout */
   double number;
   int flag, flag2;
 } statics_args;
 
-/* Parse MODEL and the options every statics command shares; @p value_opts and
-   @p flag_opts list the command's own options. Returns -1 to go on, else an exit code. */
-static int parse_args(int argc, char **argv, const char *cmd, void (*usage)(FILE *),
-                      statics_args *a) {
+/* Nonzero if option @p s is one of the space-separated words of @p own. */
+static int is_own(const char *own, const char *s) {
+  size_t n = strlen(s);
+  for (const char *p = strstr(own, s); p; p = strstr(p + 1, s))
+    if ((p == own || p[-1] == ' ') && (p[n] == ' ' || !p[n])) return 1;
+  return 0;
+}
+
+/* Parse MODEL and the options of a statics command; @p own lists (space-separated) the
+   options the command accepts besides -h/--help. Returns -1 to go on, else an exit code. */
+static int parse_args(int argc, char **argv, const char *cmd, const char *own,
+                      void (*usage)(FILE *), statics_args *a) {
   memset(a, 0, sizeof *a);
+  a->report = stdout;
   for (int i = 1; i < argc; i++) {
     const char *s = argv[i];
     int has_value = i + 1 < argc;
-    if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
+    if (s[0] == '-' && s[1] && !is_own(own, s) && strcmp(s, "-h") && strcmp(s, "--help")) {
+      fprintf(stderr, "tsgflow %s: error: unknown option '%s'\n", cmd, s);
+      return EXIT_USAGE;
+    } else if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
       usage(stdout);
       return EXIT_OK;
     } else if (!strcmp(s, "--json") && has_value) {
@@ -123,7 +136,7 @@ static int parse_args(int argc, char **argv, const char *cmd, void (*usage)(FILE
     } else if (!strcmp(s, "--vacuum")) {
       a->flag2 = 1;
     } else if (s[0] == '-' && s[1]) {
-      fprintf(stderr, "tsgflow %s: error: unknown option '%s' (or its value is missing)\n", cmd, s);
+      fprintf(stderr, "tsgflow %s: error: option '%s' needs a value\n", cmd, s);
       return EXIT_USAGE;
     } else if (!a->model) {
       a->model = s;
@@ -136,6 +149,7 @@ static int parse_args(int argc, char **argv, const char *cmd, void (*usage)(FILE
     usage(stderr);
     return EXIT_USAGE;
   }
+  if (a->json && !strcmp(a->json, "-")) a->report = stderr; /* stdout: JSON only */
   return -1;
 }
 
@@ -181,19 +195,20 @@ static void prestress_json(FILE *f, const tsg_prestress_result *r) {
   fputs("]}\n", f);
 }
 
-static void prestress_print(const char *path, const tsg_model *m, const tsg_prestress_result *r) {
+static void prestress_print(FILE *o, const char *path, const tsg_model *m,
+                            const tsg_prestress_result *r) {
   tsg_model_info info;
   tsg_model_get_info(m, &info);
-  printf("%s: equilibrium matrix %d x %d (free coordinates x members), rank %d\n", path, r->dof,
-         r->members, r->rank);
-  printf("  self-stress states  %d\n", r->self_stress_states);
-  printf("  mechanisms          %d infinitesimal (%d rigid-body modes removed)\n", r->mechanisms,
-         r->rigid_body_modes);
-  printf("  Maxwell/Calladine   b - (dof - rigid) = %d - %d = %d, s - m = %d: %s\n", r->members,
-         r->dof - r->rigid_body_modes, r->members - r->dof + r->rigid_body_modes,
-         r->self_stress_states - r->mechanisms, r->maxwell_ok ? "ok" : "MISMATCH");
-  printf("  feasible            %s\n",
-         r->feasible ? "yes: every string in tension, every bar in compression" : "no");
+  fprintf(o, "%s: equilibrium matrix %d x %d (free coordinates x members), rank %d\n", path, r->dof,
+          r->members, r->rank);
+  fprintf(o, "  self-stress states  %d\n", r->self_stress_states);
+  fprintf(o, "  mechanisms          %d infinitesimal (%d rigid-body modes removed)\n",
+          r->mechanisms, r->rigid_body_modes);
+  fprintf(o, "  Maxwell/Calladine   b - (dof - rigid) = %d - %d = %d, s - m = %d: %s\n", r->members,
+          r->dof - r->rigid_body_modes, r->members - r->dof + r->rigid_body_modes,
+          r->self_stress_states - r->mechanisms, r->maxwell_ok ? "ok" : "MISMATCH");
+  fprintf(o, "  feasible            %s\n",
+          r->feasible ? "yes: every string in tension, every bar in compression" : "no");
   if (!r->self_stress_states) return;
   int *sn = malloc(sizeof(int) * 2 * ((size_t)info.strings + 1));
   int *bn = malloc(sizeof(int) * 2 * ((size_t)info.bars + 1));
@@ -203,12 +218,12 @@ static void prestress_print(const char *path, const tsg_model *m, const tsg_pres
     return;
   }
   tsg_model_get_topology(m, bn, sn);
-  printf("  force densities (N/m)%s:\n", r->feasible ? "" : " of the best self-stress found");
+  fprintf(o, "  force densities (N/m)%s:\n", r->feasible ? "" : " of the best self-stress found");
   for (int j = 0; j < r->members; j++) {
     int isb = j >= info.strings, k = isb ? j - info.strings : j;
     const int *nd = isb ? bn + 2 * k : sn + 2 * k;
-    printf("    %-6s %-4d nodes %d-%d  q = %.6g\n", isb ? "bar" : "string", k + 1, nd[0], nd[1],
-           r->force_densities[j]);
+    fprintf(o, "    %-6s %-4d nodes %d-%d  q = %.6g\n", isb ? "bar" : "string", k + 1, nd[0], nd[1],
+            r->force_densities[j]);
   }
   free(sn);
   free(bn);
@@ -216,7 +231,7 @@ static void prestress_print(const char *path, const tsg_model *m, const tsg_pres
 
 static int cmd_prestress(int argc, char **argv) {
   statics_args a;
-  int code = parse_args(argc, argv, "prestress", prestress_usage, &a);
+  int code = parse_args(argc, argv, "prestress", "--json --target-force", prestress_usage, &a);
   if (code >= 0) return code;
   tsg_model *m = load(a.model, &code);
   if (!m) return code;
@@ -230,7 +245,7 @@ static int cmd_prestress(int argc, char **argv) {
     tsg_model_destroy(&m);
     return cli_exit_for(st);
   }
-  prestress_print(a.model, m, &r);
+  prestress_print(a.report, a.model, m, &r);
   code = EXIT_OK;
   if (a.json) {
     code = check_output("prestress", a.model, a.json);
@@ -310,7 +325,8 @@ static void equilibrium_print(const char *path, const tsg_model *m,
 
 static int cmd_equilibrium(int argc, char **argv) {
   statics_args a;
-  int code = parse_args(argc, argv, "equilibrium", equilibrium_usage, &a);
+  int code =
+      parse_args(argc, argv, "equilibrium", "-o --update-rest-lengths", equilibrium_usage, &a);
   if (code >= 0) return code;
   char *out = a.out ? NULL : default_output(a.model, "equilibrium");
   const char *path = a.out ? a.out : out;
@@ -421,21 +437,21 @@ static void modes_json(FILE *f, const tsg_modes_result *r, const tsg_modes_resul
   fputs("}\n", f);
 }
 
-static void modes_print(const char *path, const char *medium, int given,
+static void modes_print(FILE *o, const char *path, const char *medium, int given,
                         const tsg_modes_result *r) {
-  printf("%s: modes %s about %s (static residual %.3g N)\n", path, medium,
-         given ? "the given state" : "the static equilibrium", r->residual);
-  printf("  %d modes, %d zero (rigid-body or mechanism), %d unstable\n", r->count, r->zero_count,
-         r->unstable_count);
-  printf("    mode  frequency (Hz)  damping ratio  effective mass x, y, z (kg)\n");
+  fprintf(o, "%s: modes %s about %s (static residual %.3g N)\n", path, medium,
+          given ? "the given state" : "the static equilibrium", r->residual);
+  fprintf(o, "  %d modes, %d zero (rigid-body or mechanism), %d unstable\n", r->count,
+          r->zero_count, r->unstable_count);
+  fprintf(o, "    mode  frequency (Hz)  damping ratio  effective mass x, y, z (kg)\n");
   for (int k = 0; k < r->count; k++) {
     const tsg_mode *md = &r->modes[k];
-    printf("    %-4d  %-14.8g  %-13.4g  %.4g, %.4g, %.4g\n", k + 1, md->frequency_hz,
-           md->damping_ratio, md->effective_mass[0], md->effective_mass[1], md->effective_mass[2]);
+    fprintf(o, "    %-4d  %-14.8g  %-13.4g  %.4g, %.4g, %.4g\n", k + 1, md->frequency_hz,
+            md->damping_ratio, md->effective_mass[0], md->effective_mass[1], md->effective_mass[2]);
   }
   for (int k = 0; k < r->unstable_count; k++)
-    printf("    unstable: growth rate %.6g 1/s\n",
-           2 * 3.14159265358979 * r->unstable[k].frequency_hz);
+    fprintf(o, "    unstable: growth rate %.6g 1/s\n",
+            2 * 3.14159265358979 * r->unstable[k].frequency_hz);
 }
 
 /* One figure per mode: the structure at 0, T/4 and T/2 of the mode's period. */
@@ -488,7 +504,8 @@ static int modes_figures(const char *dir, const tsg_model *m, const tsg_modes_re
 
 static int cmd_modes(int argc, char **argv) {
   statics_args a;
-  int code = parse_args(argc, argv, "modes", modes_usage, &a);
+  int code =
+      parse_args(argc, argv, "modes", "--json -o --at-given-state --vacuum", modes_usage, &a);
   if (code >= 0) return code;
   code = EXIT_OK;
   if (a.json && (code = check_output("modes", a.model, a.json))) return code;
@@ -512,8 +529,8 @@ static int cmd_modes(int argc, char **argv) {
     tsg_model_destroy(&m);
     return cli_exit_for(st);
   }
-  modes_print(a.model, r.in_fluid ? "in the fluid" : "in vacuum", a.flag, &r);
-  if (both) modes_print(a.model, "in vacuum", a.flag, &vac);
+  modes_print(a.report, a.model, r.in_fluid ? "in the fluid" : "in vacuum", a.flag, &r);
+  if (both) modes_print(a.report, a.model, "in vacuum", a.flag, &vac);
   if (a.json) {
     FILE *f = open_json("modes", a.json);
     if (f) {
@@ -603,7 +620,8 @@ static double *read_densities(const char *path, int want, char *msg, size_t n) {
 
 static int cmd_formfind(int argc, char **argv) {
   statics_args a;
-  int code = parse_args(argc, argv, "formfind", formfind_usage, &a);
+  int code = parse_args(argc, argv, "formfind", "-o --force-densities --bar-force-density",
+                        formfind_usage, &a);
   if (code >= 0) return code;
   char *out = a.out ? NULL : default_output(a.model, "form");
   const char *path = a.out ? a.out : out;

@@ -41,5 +41,9 @@ ok test ! -e "$work/f.yaml"
 "$bin" equilibrium "$work/ex1.yaml" -o "$work/ex1.yaml" 2> /dev/null; ok test $? -eq 2
 ok cmp -s "$work/ex1.yaml" "$ex1"
 "$bin" equilibrium "$work/nothing.yaml" 2> /dev/null; ok test $? -eq 2
+# equilibrium has no --json (refused, not ignored)
+"$bin" equilibrium "$ex1" --json - -o "$work/j.yaml" > "$work/jout" 2> "$work/jerr"; ok test $? -eq 2
+ok grep -q "unknown option '--json'" "$work/jerr"
+ok test ! -s "$work/jout"
 echo "statics_equilibrium: $pass passed, $fail failed"
 test $fail -eq 0

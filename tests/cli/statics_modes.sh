@@ -39,9 +39,21 @@ d = json.load(open(sys.argv[1]))
 assert d["medium"] == "vacuum" and len(d["zero_modes"]) == 6 and len(d["modes"]) == 9, d.keys()
 assert all(m["frequency_hz"] == 0 for m in d["zero_modes"])
 PY
+# --json -: stdout holds the JSON alone (both media), the report goes to stderr
+"$bin" modes "$src/examples/paper/ex1_free_water.yaml" --json - > "$work/s.json" 2> "$work/s.err"
+ok test $? -eq 0
+ok grep -q "in vacuum" "$work/s.err"
+ok $py - "$work/s.json" "$work/w.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a == b
+PY
 "$bin" modes "$src/tests/statics/data/falling.yaml" > /dev/null 2> "$work/err"; ok test $? -eq 3
 ok grep -q "no equilibrium found" "$work/err"
 "$bin" modes "$src/tests/statics/data/prism150.yaml" --json "$src/tests/statics/data/prism150.yaml" 2> /dev/null
 ok test $? -eq 2
+"$bin" modes "$src/tests/statics/data/prism150.yaml" --update-rest-lengths 2> "$work/uerr"
+ok test $? -eq 2
+ok grep -q "unknown option '--update-rest-lengths'" "$work/uerr"
 echo "statics_modes: $pass passed, $fail failed"
 test $fail -eq 0

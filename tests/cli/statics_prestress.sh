@@ -22,10 +22,14 @@ for k in range(3):
     assert abs(q[9 + k] + q[6 + k]) < 1e-9 * abs(q[6 + k]), q
 assert abs(q[6] - 15) < 1e-8, q     # fitted to the model's own prestress
 PY
-"$bin" prestress "$data/prism150.yaml" --json - --target-force 100 > "$work/t.json"; ok test $? -eq 0
+# --json -: stdout holds the JSON alone, the report goes to stderr
+"$bin" prestress "$data/prism150.yaml" --json - --target-force 100 > "$work/t.json" 2> "$work/t.err"
+ok test $? -eq 0
+ok grep -q "self-stress states  1" "$work/t.err"
+ok $py -m json.tool "$work/t.json" > /dev/null
 ok $py - "$work/t.json" <<'PY'
 import json, sys
-txt = open(sys.argv[1]).read(); d = json.loads(txt[txt.index("{"):])
+d = json.load(open(sys.argv[1]))
 assert abs(max(abs(x) for x in d["force_densities"]) * 0.6952 - 100) < 0.1, d
 PY
 "$bin" prestress "$data/prism130.yaml" --json "$work/p130.json" > /dev/null 2> "$work/err130"; rc=$?
@@ -33,7 +37,12 @@ ok test $rc -eq 3
 ok grep -q "no self-stress state" "$work/err130"
 ok grep -q '"self_stress_states": 0' "$work/p130.json"
 ok grep -q '"feasible": false' "$work/p130.json"
-# bad input and usage
+"$bin" prestress "$data/prism130.yaml" --json - > "$work/s130.json" 2> /dev/null; ok test $? -eq 3
+ok $py -m json.tool "$work/s130.json" > /dev/null
+# bad input and usage; options of other commands are refused
+"$bin" prestress "$data/prism150.yaml" --json 2> /dev/null; ok test $? -eq 2
+"$bin" prestress "$data/prism150.yaml" --vacuum 2> "$work/uerr"; ok test $? -eq 2
+ok grep -q "unknown option '--vacuum'" "$work/uerr"
 "$bin" prestress "$work/missing.yaml" 2> /dev/null; ok test $? -eq 2
 "$bin" prestress 2> /dev/null; ok test $? -eq 2
 "$bin" prestress "$data/prism150.yaml" --target-force -1 2> /dev/null; ok test $? -eq 2
