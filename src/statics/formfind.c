@@ -170,6 +170,71 @@ static void class_system(const tsg_model *m, const double *q, double *D, double 
   }
 }
 
+/* Root of class c in the union-find forest up (path halving). */
+static int uf_find(int *up, int c) {
+  while (up[c] != c)
+    c = up[c] = up[up[c]];
+  return c;
+}
+
+/* Joins the free classes linked by members of nonzero force density (up: nr roots);
+   touched[c] is set when such a member acts on class c. */
+static void class_links(const tsg_model *m, const double *q, int *up, char *touched) {
+  for (int c = 0; c < m->nr; c++)
+    up[c] = c, touched[c] = 0;
+  for (int j = 0; j < tsgs_members(m); j++) {
+    if (q[j] == 0) continue;
+    int a, b;
+    tsgs_member_ends(m, j, &a, &b);
+    for (int k = 0; k < 3; k++) {
+      int ca = m->coord_class[3 * a + k], cb = m->coord_class[3 * b + k];
+      if (ca >= 0) touched[ca] = 1;
+      if (cb >= 0) touched[cb] = 1;
+      if (ca >= 0 && cb >= 0) up[uf_find(up, ca)] = uf_find(up, cb);
+    }
+  }
+}
+
+/* The force densities must determine the form: not all zero, every free coordinate acted
+   on by a member of nonzero force density, and a null space of the force-density matrix
+   no larger than a 3-D form's (4 per connected part and axis: the constant and the three
+   coordinates, whose affine images are all equilibria). @p nullity < 0: not known yet. */
+static tsg_status check_determined(const tsg_model *m, const double *q, int nullity, char *err,
+                                   size_t err_size) {
+  const int nm = tsgs_members(m), nr = m->nr;
+  int nonzero = 0;
+  for (int j = 0; j < nm; j++)
+    nonzero += q[j] != 0;
+  if (!nonzero && nr)
+    return tsgi_errf(err, err_size, TSG_ERR_ARG,
+                     "formfind: every force density is zero: the force-density matrix is zero "
+                     "and determines no geometry");
+  int *up = malloc(sizeof(int) * ((size_t)nr + 1));
+  char *touched = malloc((size_t)nr + 1);
+  tsg_status st =
+      (!up || !touched) ? tsgi_errf(err, err_size, TSG_ERR_NOMEM, "out of memory") : TSG_OK;
+  if (!st) class_links(m, q, up, touched);
+  int parts = 0;
+  for (int c = 0; c < nr && !st; c++) {
+    int cc = m->class_coords[m->class_start[c]];
+    if (!touched[c])
+      st = tsgi_errf(err, err_size, TSG_ERR_ARG,
+                     "formfind: no member of nonzero force density acts on node %d along %c: "
+                     "the force-density matrix is singular there and the form undetermined",
+                     m->end_file_node[cc / 3] + 1, "xyz"[cc % 3]);
+    parts += uf_find(up, c) == c;
+  }
+  if (!st && nullity > 4 * parts)
+    st = tsgi_errf(err, err_size, TSG_ERR_SOLVER,
+                   "formfind: the force-density matrix is singular beyond the rank deficiency of "
+                   "a 3-D form (nullity %d over the three axes, at most %d expected: 4 per axis "
+                   "and connected part): these force densities do not determine the form",
+                   nullity, 4 * parts);
+  free(up);
+  free(touched);
+  return st;
+}
+
 /* Class values X (nr) of the model's geometry: the common value of each class. */
 static void class_values(const tsg_model *m, double *X) {
   for (int k = 0; k < m->nr; k++)
@@ -303,6 +368,7 @@ tsg_status tsg_formfind(const tsg_model *m, const tsg_formfind_options *o, tsg_f
                       ? tsgi_errf(err, err_size, TSG_ERR_NOMEM, "formfind: out of memory")
                       : TSG_OK;
   if (!st) st = init_q(m, &opt, r->force_densities, err, err_size);
+  if (!st) st = check_determined(m, r->force_densities, -1, err, err_size);
   ff_info fi = {0, 0};
   if (!st) {
     class_system(m, r->force_densities, D, rhs);
@@ -310,6 +376,7 @@ tsg_status tsg_formfind(const tsg_model *m, const tsg_formfind_options *o, tsg_f
     st = project(m, D, rhs, X, opt.zero_tol, &fi);
     if (st) tsgi_errf(err, err_size, st, "formfind: the eigen-decomposition failed");
   }
+  if (!st) st = check_determined(m, r->force_densities, fi.nullity, err, err_size);
   double fscale = 0;
   for (int j = 0; !st && j < nm; j++)
     fscale = fmax(fscale, fabs(r->force_densities[j]) * (j < m->ns ? 1.0 : m->L[j - m->ns]));

@@ -30,6 +30,19 @@ ok grep -q "self-stress states  1" "$work/out2"
 ok test $? -eq 3
 ok grep -q "null space" "$work/err"
 ok test ! -e "$work/bad.yaml"
+# all force densities zero: a zero force-density matrix determines no form (exit 2)
+echo '{"force_densities": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}' > "$work/zero.json"
+"$bin" formfind "$data/prism130.yaml" --force-densities "$work/zero.json" -o "$work/z.yaml" > "$work/zout" 2> "$work/zerr"
+ok test $? -eq 2
+ok grep -q "every force density is zero" "$work/zerr"
+ok bash -c "! grep -q 'form found' '$work/zout'"
+ok test ! -e "$work/z.yaml"
+# node 1's members (strings 1, 3, 7, bar 1) all at zero: node 1 is undetermined (exit 2)
+echo "0 1 0 1 1 1 0 1 1 0 -1 -1" > "$work/n1.txt"
+"$bin" formfind "$data/prism130.yaml" --force-densities "$work/n1.txt" -o "$work/z.yaml" > /dev/null 2> "$work/nerr"
+ok test $? -eq 2
+ok grep -q "no member of nonzero force density acts on node 1 along x" "$work/nerr"
+ok test ! -e "$work/z.yaml"
 echo "1 2 3" > "$work/short.txt"
 "$bin" formfind "$data/prism130.yaml" --force-densities "$work/short.txt" -o "$work/x.yaml" 2> "$work/err2"
 ok test $? -eq 2
