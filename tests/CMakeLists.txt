@@ -3,7 +3,10 @@
 # Every tests/cli/*.sh is a ctest script run with the tsgflow binary and the source dir.
 # Labels: "c" or "cli"; C tests are "quick" (run by `make memcheck` under valgrind, so
 # seconds natively) except those listed in TSG_SLOW_TESTS, which are "slow".
-set(TSG_SLOW_TESTS dynamics_test_analytic dynamics_test_invariants plots_test_plots)
+# (more than ~1 s natively, so minutes under valgrind: `make memcheck` must stay a few
+# minutes of .ci/run; the sanitizer stage runs them all)
+set(TSG_SLOW_TESTS dynamics_test_analytic dynamics_test_invariants plots_test_plots
+    io_test_load model_test_generators fluid_test_added_mass integration_test_events)
 file(GLOB_RECURSE TSG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.c)
 foreach(src ${TSG_TEST_SOURCES})
   get_filename_component(dir ${src} DIRECTORY)
