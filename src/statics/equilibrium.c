@@ -363,8 +363,43 @@ static tsg_status newton_solve(const tsg_model *m, const tsg_equilibrium_options
   return st;
 }
 
+/* Self-stress states of the given geometry (−1 if unknown); *feasible if one is. */
+static int self_stress_states(const tsg_model *m, int *feasible) {
+  tsg_prestress_result p;
+  *feasible = 0;
+  if (tsg_prestress(m, NULL, NULL, &p, NULL, 0)) return -1;
+  int s = p.self_stress_states;
+  *feasible = p.feasible;
+  tsg_prestress_result_free(&p);
+  return s;
+}
+
+/* Why string s cannot keep tension t (t below tol: rounding or a push) in the given
+   geometry, and whether the cause is that the geometry has no (feasible) self-stress. */
+static void rest_why(const tsg_model *m, int s, double t, double tol, char *why, size_t n) {
+  int feasible, states = self_stress_states(m, &feasible);
+  int k = fabs(t) <= tol
+              ? snprintf(why, n,
+                         "string %d (nodes %d-%d) would be slack (tension %.3g N: zero to "
+                         "rounding, below %.3g N)",
+                         s + 1, m->strings[s].nodes[0], m->strings[s].nodes[1], t, tol)
+              : snprintf(why, n, "string %d (nodes %d-%d) would have to push (tension %.3g N)",
+                         s + 1, m->strings[s].nodes[0], m->strings[s].nodes[1], t);
+  size_t used = k > 0 && (size_t)k < n ? (size_t)k : n;
+  if (states == 0)
+    snprintf(why + used, n - used,
+             ": no self-stress exists at this geometry (the equilibrium matrix has full column "
+             "rank), so no rest lengths can prestress it (try tsgflow formfind)");
+  else if (states > 0 && !feasible)
+    snprintf(why + used, n - used,
+             ": none of the %d self-stress states of this geometry has every string in tension "
+             "and every bar in compression",
+             states);
+}
+
 /* The rest lengths that hold the given geometry: member tensions balancing the loads,
-   closest to the present ones; l0 = l − t/k. */
+   closest to the present ones; l0 = l − t/k. A tension at or below 1e-9 × the force scale
+   of the model is a slack string (rounding of a zero tension), not a prestress. */
 static tsg_status rest_update(const tsg_model *m, tsg_equilibrium_result *r, char *err,
                               size_t err_size) {
   const int nm = tsgs_members(m);
@@ -391,12 +426,16 @@ static tsg_status rest_update(const tsg_model *m, tsg_equilibrium_result *r, cha
     double d[3];
     v3_sub(m->n0 + 3 * b, m->n0 + 3 * a, d);
     double l0 = v3_norm(d) - t[s] / m->s_k[s];
-    if (!(t[s] > 0) || !(l0 > 0))
+    char why[512];
+    if (!(t[s] > 1e-9 * F))
+      rest_why(m, s, t[s], 1e-9 * F, why, sizeof why);
+    else if (!(l0 > 0))
+      snprintf(why, sizeof why,
+               "string %d (nodes %d-%d) would need a negative rest length (tension %.3g N)", s + 1,
+               m->strings[s].nodes[0], m->strings[s].nodes[1], t[s]);
+    if (!(t[s] > 1e-9 * F) || !(l0 > 0))
       st = tsgi_errf(err, err_size, TSG_ERR_SOLVER,
-                     "no equilibrium found: residual %.3g N after 0 iterations: string %d "
-                     "(nodes %d-%d) %s (tension %.3g N)",
-                     res, s + 1, m->strings[s].nodes[0], m->strings[s].nodes[1],
-                     t[s] > 0 ? "would need a negative rest length" : "would have to push", t[s]);
+                     "no equilibrium found: residual %.3g N after 0 iterations: %s", res, why);
     r->rest_lengths[s] = l0;
   }
   if (!st) {

@@ -41,6 +41,13 @@ ok test ! -e "$work/f.yaml"
 "$bin" equilibrium "$work/ex1.yaml" -o "$work/ex1.yaml" 2> /dev/null; ok test $? -eq 2
 ok cmp -s "$work/ex1.yaml" "$ex1"
 "$bin" equilibrium "$work/nothing.yaml" 2> /dev/null; ok test $? -eq 2
+# the prism twisted 130° has no self-stress: said so, rounding not taken for a push
+"$bin" equilibrium "$src/tests/statics/data/prism130.yaml" --update-rest-lengths -o "$work/p130.yaml" > /dev/null 2> "$work/err130"
+ok test $? -eq 3
+ok grep -q "no self-stress exists at this geometry" "$work/err130"
+ok grep -q "would be slack (tension .* N: zero to rounding" "$work/err130"
+ok bash -c "! grep -q 'would have to push' '$work/err130'"
+ok test ! -e "$work/p130.yaml"
 # equilibrium has no --json (refused, not ignored)
 "$bin" equilibrium "$ex1" --json - -o "$work/j.yaml" > "$work/jout" 2> "$work/jerr"; ok test $? -eq 2
 ok grep -q "unknown option '--json'" "$work/jerr"
