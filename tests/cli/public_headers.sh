@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The layering (docs/architecture.md): the command line (cli/), the plot library (plot/),
 # the bindings (python/, octave/) and the benchmarks (bench/) stand on the public headers
-# of include/ only. Each #include "..." there must name a public header (tsgflow*.h) or a
-# header of the same directory; anything else (core/..., model/..., io/...) is a private
-# header of src/ and fails this test. Exception: the benchmark programs that measure
+# of include/ only. Each #include "..." there must name a public header (tsgflow*.h), a
+# header of the same directory or another package's header; one that is a header of src/
+# (core/..., model/..., io/...) is private and fails this test. Exception: the benchmark programs that measure
 # internals on purpose, listed in bench/CMakeLists.txt as TSG_BENCH_INTERNAL (and the
 # headers only they include).
 bin=$1; src=$2; work=$3; fail=0
@@ -27,6 +27,8 @@ for dir in cli plot python octave bench; do
         tsgflow.h | tsgflow_*.h) [ -f "$src/include/$h" ] && continue ;;
       esac
       [ -f "$here/$h" ] && [[ "$h" != */* ]] && continue
+      # a header of another package (e.g. Octave's "mex.h"): not ours to judge
+      [ -e "$src/src/$h" ] || [ -n "$(find "$src/src" -name "$(basename "$h")" -print -quit)" ] || continue
       echo "FAIL: $rel includes \"$h\", a private header (use include/ only)"
       fail=$((fail + 1))
     done < <(grep -E '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' "$f")
