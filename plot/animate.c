@@ -88,7 +88,7 @@ static void draw_frame(const tsg_model *m, const tsg_results *r, int k, char vie
     draw_member(r, k, bd.nodes, view);
   }
   char label[64];
-  snprintf(label, sizeof label, "t = %.3f s", r->t[k]);
+  tsg_snprintf(label, sizeof label, "t = %.3f s", r->t[k]);
   plcol0(15);
   plmtex("t", 1.5, 0.0, 0.0, label);
 }

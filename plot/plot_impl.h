@@ -2,7 +2,9 @@
 #ifndef TSG_PLOT_IMPL_H
 #define TSG_PLOT_IMPL_H
 
+#include <locale.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stddef.h>
 
 #include "tsgflow_plot.h"
@@ -15,6 +17,17 @@ tsg_status tsgp_errf(char *err, size_t err_size, tsg_status st, const char *fmt,
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
+
+/// A region run in the C numeric locale (this thread only, POSIX uselocale): PLplot's tick
+/// labels and the numbers the library formats get '.' whatever the caller's locale.
+typedef struct {
+  locale_t prev; ///< the thread's locale before
+  int on;        ///< 1 while switched
+} tsgp_c_numeric;
+void tsgp_c_numeric_begin(tsgp_c_numeric *r);
+void tsgp_c_numeric_end(tsgp_c_numeric *r);
+/// vsnprintf() in the C numeric locale.
+int tsgp_vsnprintf(char *buf, size_t size, const char *fmt, va_list ap);
 
 static inline double v3_norm(const double *a) {
   return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);

@@ -61,7 +61,7 @@ tsg_status tsgp_errf(char *err, size_t err_size, tsg_status st, const char *fmt,
   if (err && err_size) {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(err, err_size, fmt, ap);
+    tsgp_vsnprintf(err, err_size, fmt, ap);
     va_end(ap);
   }
   return st;
@@ -76,9 +76,10 @@ static double char_px = 21.0;
 
 typedef struct {
   PLINT prev_stream;
-  PLINT errcode;     /* set by PLplot's plabort() */
-  char errmsg[2048]; /* PLplot writes its abort messages here instead of stderr */
-  int width, height; /* page size, pixels */
+  PLINT errcode;      /* set by PLplot's plabort() */
+  char errmsg[2048];  /* PLplot writes its abort messages here instead of stderr */
+  int width, height;  /* page size, pixels */
+  tsgp_c_numeric num; /* PLplot's tick labels with '.' whatever the locale */
 } session;
 
 static int have_pngcairo(void) {
@@ -95,12 +96,16 @@ static int have_pngcairo(void) {
 static tsg_status session_begin(session *s, const char *path, int width, int height, char *err,
                                 size_t err_size) {
   memset(s, 0, sizeof *s);
+  tsgp_c_numeric_begin(&s->num);
   s->width = width;
   s->height = height;
   if (!have_pngcairo())
-    return tsgp_errf(err, err_size, TSG_ERR_IO, "PLplot's pngcairo driver is not available");
+    return tsgp_c_numeric_end(&s->num),
+           tsgp_errf(err, err_size, TSG_ERR_IO, "PLplot's pngcairo driver is not available");
   FILE *f = fopen(path, "wb");
-  if (!f) return tsgp_errf(err, err_size, TSG_ERR_IO, "cannot write %s: %s", path, strerror(errno));
+  if (!f)
+    return tsgp_c_numeric_end(&s->num),
+           tsgp_errf(err, err_size, TSG_ERR_IO, "cannot write %s: %s", path, strerror(errno));
   plgstrm(&s->prev_stream);
   PLINT strm;
   plmkstrm(&strm);
@@ -120,6 +125,7 @@ static tsg_status session_begin(session *s, const char *path, int width, int hei
   if (s->errcode) {
     plend1();
     plsstrm(s->prev_stream);
+    tsgp_c_numeric_end(&s->num);
     return tsgp_errf(err, err_size, TSG_ERR_IO, "PLplot: %s", s->errmsg);
   }
   pladv(0);
@@ -135,6 +141,7 @@ static tsg_status session_begin(session *s, const char *path, int width, int hei
 static tsg_status session_end(session *s, const char *path, char *err, size_t err_size) {
   plend1();
   plsstrm(s->prev_stream);
+  tsgp_c_numeric_end(&s->num);
   if (s->errcode) {
     size_t n = strlen(s->errmsg);
     while (n && (s->errmsg[n - 1] == '\n' || s->errmsg[n - 1] == ' '))
@@ -577,8 +584,8 @@ tsg_status tsg_plot_log_series(const char *path, const char *title, const char *
   }
   tsg_panel panel = {ylabel, curves, n_series, 1, NULL, 0};
   char sub[128];
-  snprintf(sub, sizeof sub, "logarithmic scale; values below %.0e are drawn at %.0e",
-           TSG_PLOT_LOG_FLOOR, TSG_PLOT_LOG_FLOOR);
+  tsg_snprintf(sub, sizeof sub, "logarithmic scale; values below %.0e are drawn at %.0e",
+               TSG_PLOT_LOG_FLOOR, TSG_PLOT_LOG_FLOOR);
   tsg_figure fig = {title, sub, NULL, &panel, 1, 0, 0};
   tsg_status st = tsg_plot_figure(path, &fig, err, err_size);
   free(curves);
@@ -625,9 +632,9 @@ static void format_velocity(char *buf, size_t n, const double u[3]) {
   if (speed == 0)
     snprintf(buf, n, "fluid at rest");
   else if (axis >= 0)
-    snprintf(buf, n, "u = %.3g m/s along %s%c", speed, u[axis] < 0 ? "-" : "+", "xyz"[axis]);
+    tsg_snprintf(buf, n, "u = %.3g m/s along %s%c", speed, u[axis] < 0 ? "-" : "+", "xyz"[axis]);
   else
-    snprintf(buf, n, "u = (%.3g, %.3g, %.3g) m/s", u[0], u[1], u[2]);
+    tsg_snprintf(buf, n, "u = (%.3g, %.3g, %.3g) m/s", u[0], u[1], u[2]);
 }
 
 static tsg_status check_views(const tsg_structure_views *v, char *err, size_t err_size) {
@@ -889,7 +896,7 @@ tsg_status tsg_plot_structure_3d(const char *path, const char *title, const tsg_
     }
     if (v->has_flow) draw_flow(&b, v->flow, flow_text, 0.075 * (w[3] - w[2]));
     char ft[64];
-    snprintf(ft, sizeof ft, "t = %.4g s", v->times[f]);
+    tsg_snprintf(ft, sizeof ft, "t = %.4g s", v->times[f]);
     plcol0(COL_INK);
     plschr(0.0, 1.05);
     plmtex("t", -0.5, 0.5, 0.5, ft);
@@ -905,8 +912,8 @@ tsg_status tsg_plot_structure_3d(const char *path, const char *title, const tsg_
     snprintf(flow_entry, sizeof flow_entry, "fluid velocity (%s)", flow_text);
   char ground_entry[96] = "ground";
   if (v->has_ground && !b.ground)
-    snprintf(ground_entry, sizeof ground_entry, "ground at z = %.3g m (below the view)",
-             v->ground_z);
+    tsg_snprintf(ground_entry, sizeof ground_entry, "ground at z = %.3g m (below the view)",
+                 v->ground_z);
   const char *texts[4] = {"bar", "string", ground_entry, flow_entry};
   const int shown[4] = {1, 1, v->has_ground, v->has_flow};
   double total = 0;

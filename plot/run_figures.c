@@ -146,7 +146,7 @@ static void note(tsg_run_plot_result *res, const char *fmt, ...) {
   if (res->n_notes >= TSG_FIG_MAX) return;
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(res->notes[res->n_notes++], sizeof res->notes[0], fmt, ap);
+  tsgp_vsnprintf(res->notes[res->n_notes++], sizeof res->notes[0], fmt, ap);
   va_end(ap);
 }
 

@@ -125,14 +125,14 @@ static void cut_back(tsgo_csv *c, int s) {
 
 static void put_values(FILE *f, const double *v, int count) {
   for (int k = 0; k < count; k++)
-    fprintf(f, ",%.17g", v[k]);
+    tsgo_fprintf(f, ",%.17g", v[k]);
 }
 
 tsg_status tsgo_csv_write(tsgo_csv *c, const tsgo_rows *r, char *err, size_t n) {
   for (int s = 0; s < NFILES; s++) {
     FILE *f = c->f[s];
     if (!f) continue;
-    fprintf(f, "%.17g", r->t);
+    tsgo_fprintf(f, "%.17g", r->t);
     if (s == 0) {
       put_values(f, r->val[0], r->count[0]);
       put_values(f, r->val[1], r->count[1]);

@@ -57,9 +57,12 @@ static tsg_status check_list(tsg_model *m, const char *field, const int *v, int 
 
 tsg_status tsg_model_set_output_options(tsg_model *m, const tsg_output_options *o) {
   if (!m || !o || o->size != sizeof *o) return TSG_ERR_ARG;
-  if (!(isfinite(o->dt) && o->dt > 0))
+  if (!(isfinite(o->dt) && o->dt > 0)) {
+    char dt[64]; /* '.' whatever the locale */
+    tsg_snprintf(dt, sizeof dt, "%g", o->dt);
     return tsgi_model_fail(m, TSG_ITEM_SIMULATION, 0, "output_dt",
-                           "output_dt must be > 0 s, got %g", o->dt);
+                           "output_dt must be > 0 s, got %s", dt);
+  }
   if (o->format < TSG_FORMAT_AUTO || o->format > TSG_FORMAT_HDF5)
     return tsgi_model_fail(m, TSG_ITEM_NONE, 0, "format", "output: unknown format %d",
                            (int)o->format);

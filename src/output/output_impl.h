@@ -21,6 +21,10 @@ typedef struct {
   int comp;          /* values per member: 3 for vectors, else 1 */
 } tsgo_quantity;
 
+/* fprintf() in the C numeric locale (core/cnum.h): '.' as the decimal point whatever the
+ * caller's locale. Returns the count written, < 0 on failure. */
+int tsgo_fprintf(FILE *f, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
 extern const tsgo_quantity tsgo_quantities[TSGO_NQ];
 extern const char *const tsgo_energy_names[TSGO_NENERGY];
 

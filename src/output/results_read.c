@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/cnum.h"
 #include "output/output_impl.h"
 
 static int fail(char *err, size_t n, const char *fmt, const char *path) {
@@ -91,10 +92,10 @@ static int header_nodes(const char *h, int *ids, int cols, int *has_vel) {
 
 static int parse_row(char *line, double *t, double *v, int count) {
   char *end;
-  *t = strtod(line, &end);
+  *t = tsgi_strtod(line, &end);
   for (int k = 0; k < count; k++) {
     if (*end != ',') return -1;
-    v[k] = strtod(end + 1, &end);
+    v[k] = tsgi_strtod(end + 1, &end);
   }
   return *end == '\n' || *end == 0 ? 0 : -1;
 }

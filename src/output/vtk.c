@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "core/cnum.h"
 #include "output/output_impl.h"
 
 struct tsgo_vtk {
@@ -46,8 +47,8 @@ static int write_plane(const char *path, const tsg_model *m, double z) {
              "NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"1\">\n"
              "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
   double x0 = lo[0] - pad, x1 = hi[0] + pad, y0 = lo[1] - pad, y1 = hi[1] + pad;
-  fprintf(f, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", x0, y0, z,
-          x1, y0, z, x1, y1, z, x0, y1, z);
+  tsgo_fprintf(f, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", x0,
+               y0, z, x1, y0, z, x1, y1, z, x0, y1, z);
   fprintf(f,
           "</DataArray></Points>\n<Polys>\n"
           "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 3</DataArray>\n"
@@ -65,7 +66,7 @@ static int read_pvd(tsgo_vtk *v, long keep) {
   while (v->n < keep && fgets(line, sizeof line, f)) {
     const char *p = strstr(line, "timestep=\"");
     if (!p || !strstr(line, "part=\"0\"")) continue;
-    if (add_time(v, strtod(p + 10, NULL))) break;
+    if (add_time(v, tsgi_strtod(p + 10, NULL))) break;
   }
   fclose(f);
   return v->n == keep ? 0 : -1;
@@ -122,11 +123,11 @@ static void frame_body(FILE *f, const tsgo_rows *r, const double *ten) {
   fputs("<Points>\n", f);
   put_array(f, "Float64", "position", 3);
   for (int i = 0; i < N; i++)
-    fprintf(f, "%.17g %.17g %.17g\n", r->xyz[3 * i], r->xyz[3 * i + 1], r->xyz[3 * i + 2]);
+    tsgo_fprintf(f, "%.17g %.17g %.17g\n", r->xyz[3 * i], r->xyz[3 * i + 1], r->xyz[3 * i + 2]);
   fputs("</DataArray>\n</Points>\n<PointData Vectors=\"velocity\">\n", f);
   put_array(f, "Float64", "velocity", 3);
   for (int i = 0; i < N; i++)
-    fprintf(f, "%.17g %.17g %.17g\n", r->vel[3 * i], r->vel[3 * i + 1], r->vel[3 * i + 2]);
+    tsgo_fprintf(f, "%.17g %.17g %.17g\n", r->vel[3 * i], r->vel[3 * i + 1], r->vel[3 * i + 2]);
   fputs("</DataArray>\n</PointData>\n<CellData Scalars=\"tension\">\n", f);
   put_array(f, "Int32", "kind", 1); /* 0 bar, 1 string */
   for (int c = 0; c < nb + ns; c++)
@@ -134,7 +135,7 @@ static void frame_body(FILE *f, const tsgo_rows *r, const double *ten) {
   fputs("</DataArray>\n", f);
   put_array(f, "Float64", "tension", 1);
   for (int c = 0; c < nb + ns; c++)
-    fprintf(f, "%.17g\n", c < nb ? 0.0 : ten[c - nb]);
+    tsgo_fprintf(f, "%.17g\n", c < nb ? 0.0 : ten[c - nb]);
   fputs("</DataArray>\n", f);
   put_array(f, "Int32", "slack", 1);
   for (int c = 0; c < nb + ns; c++)
@@ -162,13 +163,13 @@ static int write_pvd(const tsgo_vtk *v) {
         "byte_order=\"LittleEndian\">\n<Collection>\n",
         f);
   for (long k = 0; k < v->n; k++)
-    fprintf(f, "<DataSet timestep=\"%.17g\" part=\"0\" file=\"vtk/frame_%05ld.vtp\"/>\n",
-            v->times[k], k);
+    tsgo_fprintf(f, "<DataSet timestep=\"%.17g\" part=\"0\" file=\"vtk/frame_%05ld.vtp\"/>\n",
+                 v->times[k], k);
   double t0 = v->n ? v->times[0] : 0.0;
   if (v->ground)
-    fprintf(f, "<DataSet timestep=\"%.17g\" part=\"1\" file=\"vtk/ground.vtp\"/>\n", t0);
+    tsgo_fprintf(f, "<DataSet timestep=\"%.17g\" part=\"1\" file=\"vtk/ground.vtp\"/>\n", t0);
   if (v->surface)
-    fprintf(f, "<DataSet timestep=\"%.17g\" part=\"2\" file=\"vtk/surface.vtp\"/>\n", t0);
+    tsgo_fprintf(f, "<DataSet timestep=\"%.17g\" part=\"2\" file=\"vtk/surface.vtp\"/>\n", t0);
   fputs("</Collection>\n</VTKFile>\n", f);
   if (fclose(f) || rename(tmp, path)) return -1;
   return 0;

@@ -62,8 +62,8 @@ tsg_status tsg_output_write(tsg_output *w, tsg_sim *sim) {
   if (w->failed) return w->failed;
   tsg_status st = tsgo_rows_fill(&w->rows, sim);
   if (st) {
-    snprintf(w->err, sizeof w->err, "cannot compute the outputs at t = %.9g s: %s",
-             tsg_sim_time(sim), tsg_sim_error(sim));
+    tsg_snprintf(w->err, sizeof w->err, "cannot compute the outputs at t = %.9g s: %s",
+                 tsg_sim_time(sim), tsg_sim_error(sim));
     return st;
   }
   if (w->csv) st = tsgo_csv_write(w->csv, &w->rows, w->err, sizeof w->err);
