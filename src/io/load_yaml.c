@@ -565,9 +565,9 @@ static int need_list(loader *L, const ynode *v, const char *what) {
 /* ---- the schema ------------------------------------------------------------------- */
 
 static const char *const top_names[] = {
-    "format",      "name",           "description", "nodes",  "bars",  "strings",
-    "constraints", "loads",          "gravity",     "ground", "fluid", "initial_velocities",
-    "simulation",  "string_diameter"};
+    "format",      "name",   "description",    "nodes",  "bars",  "strings",
+    "constraints", "loads",  "gravity",        "ground", "fluid", "initial_velocities",
+    "simulation",  "output", "string_diameter"};
 enum {
   T_FORMAT,
   T_NAME,
