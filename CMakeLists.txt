@@ -119,40 +119,6 @@ foreach(tgt tsgflow_static tsgflow_shared)
 endforeach()
 install(FILES include/tsgflow_statics.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # ---- end statics ----
-# ---- ThreadSanitizer test of the thread model (H2): after every block that adds to the
-# library (HDF5), since it rebuilds the library with -fsanitize=thread ----
-if(TSG_BUILD_TESTS)
-  add_subdirectory(tests/integration)
-endif()
-# ---- end ThreadSanitizer test ----
-# ---- start-up of the CLI (H3, issue #12 §1): LAPACKE and OpenBLAS linked statically ----
-# Loading them as shared libraries costs every process ~15 M instructions of symbol
-# resolution before main (OpenBLAS's relocations, LAPACKE's BIND_NOW slots; measured in
-# docs/benchmarks.md §4); linked from their Debian archives into the CLI they cost none.
-# Costs ~25 MB of binary (OpenBLAS's kernels for every x86-64 CPU). Off: -DTSG_STATIC_LAPACK=OFF.
-option(TSG_STATIC_LAPACK "Link LAPACKE and OpenBLAS statically into the tsgflow CLI" ON)
-if(TSG_STATIC_LAPACK AND NOT TSG_SANITIZE)
-  find_library(TSG_LAPACKE_A NAMES liblapacke.a)
-  find_library(TSG_OPENBLAS_A NAMES libopenblas.a)
-  find_library(TSG_GFORTRAN_LIB NAMES gfortran libgfortran.so.5)
-  find_package(Threads)
-  if(TSG_LAPACKE_A AND TSG_OPENBLAS_A AND TSG_GFORTRAN_LIB AND Threads_FOUND)
-    get_target_property(tsg_cli_libs tsgflow LINK_LIBRARIES)
-    list(FIND tsg_cli_libs tsgflow_static tsg_at)
-  endif()
-  if(DEFINED tsg_at AND tsg_at GREATER -1)
-    math(EXPR tsg_at "${tsg_at} + 1")
-    list(INSERT tsg_cli_libs ${tsg_at} ${TSG_LAPACKE_A} ${TSG_OPENBLAS_A} ${TSG_GFORTRAN_LIB}
-         Threads::Threads)
-    set_target_properties(tsgflow PROPERTIES LINK_LIBRARIES "${tsg_cli_libs}")
-    # --as-needed drops the shared copies; the export lets tsgi_dyn_create find
-    # openblas_set_num_threads with dlsym as it does in the shared library
-    target_link_options(tsgflow PRIVATE -Wl,--as-needed
-                        -Wl,--export-dynamic-symbol=openblas_set_num_threads)
-    message(STATUS "tsgflow CLI: LAPACKE and OpenBLAS linked statically")
-  endif()
-endif()
-# ---- end start-up ----
 # ---- outputs (H6, issue #13): HDF5 for results.h5 (Debian libhdf5-dev, serial) ----
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5-serial)
 foreach(tgt tsgflow_static tsgflow_shared tsgflow)
@@ -188,3 +154,37 @@ else()
   message(STATUS "tsgflow: no MPI (libopenmpi-dev): sweeps run in local processes only")
 endif()
 # ---- end bindings ----
+# ---- ThreadSanitizer test of the thread model (H2): after every block that adds to the
+# library (HDF5), since it rebuilds the library with -fsanitize=thread ----
+if(TSG_BUILD_TESTS)
+  add_subdirectory(tests/integration)
+endif()
+# ---- end ThreadSanitizer test ----
+# ---- start-up of the CLI (H3, issue #12 §1): LAPACKE and OpenBLAS linked statically ----
+# Loading them as shared libraries costs every process ~15 M instructions of symbol
+# resolution before main (OpenBLAS's relocations, LAPACKE's BIND_NOW slots; measured in
+# docs/benchmarks.md §4); linked from their Debian archives into the CLI they cost none.
+# Costs ~25 MB of binary (OpenBLAS's kernels for every x86-64 CPU). Off: -DTSG_STATIC_LAPACK=OFF.
+option(TSG_STATIC_LAPACK "Link LAPACKE and OpenBLAS statically into the tsgflow CLI" ON)
+if(TSG_STATIC_LAPACK AND NOT TSG_SANITIZE)
+  find_library(TSG_LAPACKE_A NAMES liblapacke.a)
+  find_library(TSG_OPENBLAS_A NAMES libopenblas.a)
+  find_library(TSG_GFORTRAN_LIB NAMES gfortran libgfortran.so.5)
+  find_package(Threads)
+  if(TSG_LAPACKE_A AND TSG_OPENBLAS_A AND TSG_GFORTRAN_LIB AND Threads_FOUND)
+    get_target_property(tsg_cli_libs tsgflow LINK_LIBRARIES)
+    list(FIND tsg_cli_libs tsgflow_static tsg_at)
+  endif()
+  if(DEFINED tsg_at AND tsg_at GREATER -1)
+    math(EXPR tsg_at "${tsg_at} + 1")
+    list(INSERT tsg_cli_libs ${tsg_at} ${TSG_LAPACKE_A} ${TSG_OPENBLAS_A} ${TSG_GFORTRAN_LIB}
+         Threads::Threads)
+    set_target_properties(tsgflow PROPERTIES LINK_LIBRARIES "${tsg_cli_libs}")
+    # --as-needed drops the shared copies; the export lets tsgi_dyn_create find
+    # openblas_set_num_threads with dlsym as it does in the shared library
+    target_link_options(tsgflow PRIVATE -Wl,--as-needed
+                        -Wl,--export-dynamic-symbol=openblas_set_num_threads)
+    message(STATUS "tsgflow CLI: LAPACKE and OpenBLAS linked statically")
+  endif()
+endif()
+# ---- end start-up ----

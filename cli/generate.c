@@ -490,6 +490,25 @@ static tsg_status save_stdout(const tsg_model *m, const tsg_save_options *so) {
   return st;
 }
 
+/* The loader reads model files of at most 64 MiB: refuse to write one it would refuse
+   (the generators stop early on a lower bound of the size; this is the exact check). */
+static tsg_status check_file_size(const tsg_model *m, const tsg_save_options *so) {
+  char *text = NULL;
+  size_t len = 0;
+  tsg_status st = tsg_model_to_yaml(m, so, &text, &len);
+  tsg_free(text);
+  if (!st && len > (size_t)64 * 1024 * 1024) {
+    fprintf(stderr,
+            "tsgflow generate %s: the model's file would have %zu bytes, more than the 64 MiB "
+            "a model file may have (the loader refuses it); choose fewer members\n",
+            kind_name, len);
+    st = TSG_ERR_TOO_LARGE;
+  } else if (st) {
+    fprintf(stderr, "tsgflow generate %s: %s\n", kind_name, tsg_status_string(st));
+  }
+  return st;
+}
+
 int cmd_generate(int argc, char **argv) {
   /* argv[0] is "generate" */
   kind_name = NULL;
@@ -563,19 +582,21 @@ int cmd_generate(int argc, char **argv) {
     fprintf(stderr, "tsgflow generate %s: %s\n", kind_name, err[0] ? err : tsg_status_string(st));
     return cli_exit_for(st);
   }
-  /* the generators build valid models by construction: finalising checks that anyway */
+  /* finalising checks what the generators cannot (extreme values, geometry beyond double
+     precision): the user's values are at fault, exit 2 (issue #11) */
   st = tsg_model_finalize(m);
   if (st) {
-    fprintf(stderr, "tsgflow generate %s: internal error: the model does not validate: %s\n",
-            kind_name, tsg_model_error(m));
+    fprintf(stderr, "tsgflow generate %s: these values give an invalid model: %s\n", kind_name,
+            tsg_model_error(m));
     tsg_model_destroy(&m);
-    return EXIT_INTERNAL;
+    return st == TSG_ERR_INPUT ? EXIT_USAGE : cli_exit_for(st);
   }
   char *comment = command_comment(argc, argv);
   tsg_save_options so = tsg_default_save_options();
   so.name = name;
   so.comment = comment;
-  st = path ? save_file(m, &so, path) : save_stdout(m, &so);
+  st = check_file_size(m, &so);
+  if (!st) st = path ? save_file(m, &so, path) : save_stdout(m, &so);
   free(comment);
   tsg_model_destroy(&m);
   return cli_exit_for(st);

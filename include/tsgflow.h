@@ -198,17 +198,10 @@ typedef struct {
   double wave_period;   ///< s
   double wave_depth_z0; ///< m, z of the still water surface for the wave field
   tsg_added_mass_model added_mass_model; ///< default crossflow (c_coupling is used by paper)
-  int has_surface; ///< nonzero: free surface at z = surface (+ η with a wave); no fluid
-                   ///< above it (air neglected). 0 (default): the fluid fills space
+  int has_surface; ///< reserved for a free surface at z = surface: not implemented yet,
+                   ///< tsg_model_finalize() refuses nonzero. 0 (default): fluid fills space
   double surface;  ///< m, still-water level when has_surface
 } tsg_fluid_def;
-
-/// A point mass (payload) at a node (issue #10 §5).
-typedef struct {
-  int node;        ///< 1-based node
-  double mass;     ///< kg, > 0
-  double diameter; ///< m, >= 0: a sphere's buoyancy and drag in a fluid (0: none)
-} tsg_mass_def;
 
 /// Integration methods.
 typedef enum {
@@ -228,7 +221,7 @@ typedef enum {
                         ///< them (the fastest at every size, docs/numerics.md)
   TSG_SOLVER_LU = 1,    ///< A x = φ by an equilibrated, pivoted dense LU (LAPACK dgesvx)
   TSG_SOLVER_PI = 2,    ///< the paper's Π = A Aᵀ (eq. 62-63), Cholesky
-  TSG_SOLVER_SPARSE = 3 ///< Schur complement P G Pᵀ with KLU (symbolic analysis once)
+  TSG_SOLVER_SPARSE = 3 ///< Schur complement P G Pᵀ by sparse LDLᵀ (symbolic analysis once)
 } tsg_solver;
 
 /* ---- Method and solver names (src/core/names.c: the one table) --------------------- */
@@ -293,11 +286,6 @@ TSG_API tsg_status tsg_model_add_bar(tsg_model *model, const tsg_bar_def *bar);
 TSG_API tsg_status tsg_model_add_string(tsg_model *model, const tsg_string_def *string);
 /// Add a constraint.
 TSG_API tsg_status tsg_model_add_constraint(tsg_model *model, const tsg_constraint_def *c);
-/// Default point mass (node 0: to be set, mass 0: to be set, no diameter).
-TSG_API tsg_mass_def tsg_default_mass(void);
-/// Add a point mass. At a bar end it is part of that bar's mass; at a node on no bar it
-/// makes the node a particle (three coordinates, strings and loads only).
-TSG_API tsg_status tsg_model_add_mass(tsg_model *model, const tsg_mass_def *mass);
 /// Add a constant external force @p force (N) at 1-based @p node.
 TSG_API tsg_status tsg_model_add_load(tsg_model *model, int node, const double force[3]);
 /// Set the initial velocity (m/s) of 1-based @p node (default zero).

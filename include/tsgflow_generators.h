@@ -136,7 +136,8 @@ TSG_API tsg_status tsg_prism_equilibrium(int p, double r_bottom, double r_top, d
 /// caller (destroy it with tsg_model_destroy()); on failure *out is NULL and @p err
 /// (may be NULL) receives one line naming the bad field.
 /// @return TSG_OK; TSG_ERR_ARG for a NULL pointer, an unset `size` or a bad parameter;
-/// TSG_ERR_NOMEM.
+/// TSG_ERR_TOO_LARGE for more than 5e7 members or a model whose file would exceed the
+/// loader's 64 MiB (every generator; stopped as soon as that is certain); TSG_ERR_NOMEM.
 TSG_API tsg_status tsg_generate_prism(const tsg_prism_def *def, tsg_model **out, char *err,
                                       size_t err_size);
 /// Generate a tower; as tsg_generate_prism().

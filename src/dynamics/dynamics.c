@@ -605,6 +605,9 @@ static tsg_status dense_pi(tsgi_dyn *d) {
   double rcond = 0;
   LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'U', nc, w->Pi, nc, anorm, &rcond, w->work, w->iwork);
   d->rcond = rcond;
+  /* Π squares A's condition: a redundant constraint leaves rcond at rounding level
+   * (~2e-16, measured) instead of failing dpotrf; refuse as the sparse pivots do (H9) */
+  if (!(rcond > 1e-13)) return TSG_ERR_SINGULAR;
   if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', nc, 1, w->Pi, nc, w->phi, nc) != 0)
     return TSG_ERR_SINGULAR;
   for (int j = 0; j < nc; j++) {

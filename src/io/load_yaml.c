@@ -275,28 +275,33 @@ static int numeric_text(const ynode *n) {
           nonfinite_syntax(n->u.text, n->len));
 }
 
-/* A NUL-terminated copy of a short scalar for strtod/strtoll (numbers longer than the
-   buffer are refused as out of range: no double needs 100 digits). */
-static int number_text(const ynode *n, char *buf, size_t size) {
-  if (n->len >= size) return -1;
-  memcpy(buf, n->u.text, n->len);
-  buf[n->len] = 0;
-  return 0;
+/* A NUL-terminated copy of a scalar for strtod/strtoll: in buf when it fits, else
+   malloc'ed (a valid number may have any number of digits, e.g. 0.000...01); the
+   caller frees it when it is not buf. NULL when out of memory. */
+static char *number_text(const ynode *n, char *buf, size_t size) {
+  char *s = n->len < size ? buf : malloc(n->len + 1);
+  if (!s) return NULL;
+  memcpy(s, n->u.text, n->len);
+  s[n->len] = 0;
+  return s;
 }
 
 /* Integer value of int syntax; 0 on success, -1 when out of the long long range. */
 static int int_value(const ynode *n, long long *out) {
-  char s[128];
-  if (number_text(n, s, sizeof s)) return -1;
+  char buf[128], *s = number_text(n, buf, sizeof buf);
+  if (!s) return -1;
   errno = 0;
+  long long v = 0;
   if (n->len > 2 && s[0] == '0' && (s[1] == 'o' || s[1] == 'x')) {
     unsigned long long u = strtoull(s + 2, NULL, s[1] == 'o' ? 8 : 16);
-    if (errno || u > (unsigned long long)LLONG_MAX) return -1;
-    *out = (long long)u;
-    return 0;
+    if (u > (unsigned long long)LLONG_MAX) errno = ERANGE;
+    v = (long long)(u & (unsigned long long)LLONG_MAX);
+  } else {
+    v = strtoll(s, NULL, 10);
   }
-  long long v = strtoll(s, NULL, 10);
-  if (errno) return -1;
+  int bad = errno != 0;
+  if (s != buf) free(s);
+  if (bad) return -1;
   *out = v;
   return 0;
 }
@@ -319,9 +324,10 @@ static int num_value(const ynode *v, double *out) {
     if (int_value(v, &i)) return NUM_RANGE;
     x = (double)i;
   } else {
-    char t[128];
-    if (number_text(v, t, sizeof t)) return NUM_RANGE;
+    char buf[128], *t = number_text(v, buf, sizeof buf);
+    if (!t) return NUM_RANGE;
     x = strtod(t, NULL); /* the C numeric locale is in effect (tsg_model_load) */
+    if (t != buf) free(t);
   }
   if (!isfinite(x)) return NUM_RANGE;
   *out = x;
@@ -627,9 +633,9 @@ static int load_bars(loader *L, const ynode *v) {
   return 0;
 }
 
-static const char *const string_names[] = {
-    "nodes",     "stiffness",    "damping", "rest_length", "force_density",
-    "prestrain", "strain_limit", "diameter"};
+static const char *const string_names[] = {"nodes",        "stiffness",     "damping",
+                                           "rest_length",  "force_density", "prestrain",
+                                           "strain_limit", "diameter"};
 enum { S_NODES, S_STIFFNESS, S_DAMPING, S_REST, S_FDENS, S_PRESTRAIN, S_LIMIT, S_DIA, S_COUNT };
 
 /* The later of two nodes in the file. */
@@ -1070,9 +1076,9 @@ static int load_root(loader *L) {
   if (!f[T_BARS]) return fail(L, r, "missing required key 'bars' (the list of bars)");
   if ((f[T_NAME] && load_text(L, f[T_NAME], "name")) ||
       (f[T_DESCRIPTION] && load_text(L, f[T_DESCRIPTION], "description")) ||
-      (f[T_STRING_DIAMETER] && (L->item = NULL, L->index = 0,
-                                get_num(L, f[T_STRING_DIAMETER], "string_diameter",
-                                        &L->string_diameter))) ||
+      (f[T_STRING_DIAMETER] &&
+       (L->item = NULL, L->index = 0,
+        get_num(L, f[T_STRING_DIAMETER], "string_diameter", &L->string_diameter))) ||
       load_nodes(L, f[T_NODES]) || load_bars(L, f[T_BARS]) ||
       (f[T_STRINGS] && load_strings(L, f[T_STRINGS])) ||
       (f[T_CONSTRAINTS] && load_constraints(L, f[T_CONSTRAINTS])) ||
@@ -1080,8 +1086,8 @@ static int load_root(loader *L) {
       (f[T_VELOCITIES] && load_velocities(L, f[T_VELOCITIES])) ||
       (f[T_GROUND] && load_ground(L, f[T_GROUND])) || (f[T_FLUID] && load_fluid(L, f[T_FLUID])) ||
       (f[T_SIMULATION] && load_simulation(L, f[T_SIMULATION])) ||
-      (f[T_OUTPUT] && load_output(L, f[T_OUTPUT], (int)f[T_BARS]->len,
-                                  f[T_STRINGS] ? (int)f[T_STRINGS]->len : 0)))
+      (f[T_OUTPUT] &&
+       load_output(L, f[T_OUTPUT], (int)f[T_BARS]->len, f[T_STRINGS] ? (int)f[T_STRINGS]->len : 0)))
     return 1;
   if (f[T_GRAVITY]) {
     double g[3];
@@ -1550,7 +1556,6 @@ tsg_status tsgi_model_load(const char *path, const char *text, size_t text_len, 
   tsgi_c_numeric cloc;
   if (tsgi_c_numeric_begin(&cloc)) fail_pos(&L, TSG_ERR_NOMEM, 0, 0, "out of memory");
 
-  /* --set overrides (overrides.c) change the tree before the schema walk checks it */
   /* --set overrides (overrides.c) change the tree before the schema walk checks it */
   if (!L.st && !check_text(&L, buf, len) && !parse_tree(&L, buf, len, ends_with_json(path)) &&
       !(ov && (L.st = tsgi_overrides_apply(ov, &L.root)) != TSG_OK)) {

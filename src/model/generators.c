@@ -146,7 +146,9 @@ typedef struct {
   tsg_status st;
   char *err;
   size_t err_size;
-  int paper; /* a model of the paper's study: added_mass_model paper (H4, issue #10) */
+  int paper;         /* a model of the paper's study: added_mass_model paper (H4, issue #10) */
+  double file_bytes; /* lower bound of the model file's size so far (file_bound()) */
+  long items[3];     /* nodes, bars, strings added */
 } builder;
 
 #if defined(__GNUC__)
@@ -213,9 +215,27 @@ static void begin(builder *b, const tsg_generator_common *c, char *err, size_t e
   if (!b->st) check_api(b, tsg_model_create(&b->m));
 }
 
+/* A generated model must load back: its file may have at most 64 MiB (the loader's
+   limit, LOAD_MAX_BYTES). Each item adds the shortest line tsg_model_save() writes for
+   it (a node "  - [0, 0, 0]" 14 bytes, a bar 40, a string 48), so the build stops with
+   the reason as soon as the file would surely be too large (issue #11, H9). */
+static void file_bound(builder *b, int kind) {
+  static const double line[3] = {14, 40, 48};
+  if (b->st) return;
+  b->items[kind]++;
+  b->file_bytes += line[kind];
+  if (b->file_bytes <= 64.0 * 1024 * 1024) return;
+  fail(b, TSG_ERR_TOO_LARGE,
+       "the model's file would be larger than 64 MiB, the most a model file may have (the "
+       "loader refuses it): its first %ld nodes, %ld bars and %ld strings already take at "
+       "least %.0f MiB; choose fewer members",
+       b->items[0], b->items[1], b->items[2], b->file_bytes / (1024.0 * 1024.0));
+}
+
 static int node(builder *b, double x, double y, double z) {
   int id = 0;
   if (!b->st) check_api(b, tsg_model_add_node(b->m, (const double[3]){x, y, z}, &id));
+  file_bound(b, 0);
   return id;
 }
 
@@ -227,6 +247,7 @@ static void bar(builder *b, int n1, int n2) {
   d.mass = b->c->bar_mass;
   d.diameter = b->c->bar_diameter;
   check_api(b, tsg_model_add_bar(b->m, &d));
+  file_bound(b, 1);
 }
 
 /* A string prestressed by force density gamma (N/m): l0 = l (1 − γ/k) must stay > 0. */
@@ -251,6 +272,7 @@ static void string_fd(builder *b, int n1, int n2, double gamma) {
   s.rest_kind = TSG_FORCE_DENSITY;
   s.rest_value = gamma;
   check_api(b, tsg_model_add_string(b->m, &s));
+  file_bound(b, 2);
 }
 
 static void fix(builder *b, int n) {
@@ -537,8 +559,11 @@ tsg_status tsg_generate_icosahedron(const tsg_icosahedron_def *def, tsg_model **
         count++;
       }
     }
-  if (!b.st && count != 24)
-    fail(&b, TSG_ERR_INTERNAL, "icosahedron: found %d strings instead of 24", count);
+  if (!b.st && count != 24) /* only when L's squares under- or overflow (L = 1e-300) */
+    fail(&b, TSG_ERR_ARG,
+         "icosahedron: bar length %g m is beyond what double precision resolves (found %d "
+         "of the 24 strings)",
+         L, count);
   return finish(&b, out);
 }
 

@@ -6,6 +6,7 @@
  */
 #include "core/vec3.h"
 #include "model/model_impl.h"
+#include "model/validate_extremes.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -245,7 +246,7 @@ tsg_status tsg_model_set_initial_velocity(tsg_model *m, int node, const double v
   CHECK_OPEN(m);
   if (!v) return TSG_ERR_ARG;
   if (node < 1 || node > m->n_nodes)
-    return tsgi_model_fail(m, TSG_ITEM_VELOCITY, node - 1, "",
+    return tsgi_model_fail(m, TSG_ITEM_VELOCITY, node >= 1 ? node - 1 : -1, "",
                            "initial velocity for node %d, but the model has %d nodes", node,
                            m->n_nodes);
   memcpy(m->node_vel + 3 * (node - 1), v, 3 * sizeof(double));
@@ -865,8 +866,10 @@ tsg_status tsg_model_finalize(tsg_model *m) {
   m->err_kind = TSG_ITEM_NONE;
   m->err_index = -1;
   m->err_field = "";
-  tsg_status st = validate_items(m);
+  tsg_status st = tsgi_model_check_enums(m); /* src/model/validate_extremes.c */
+  if (!st) st = validate_items(m);
   if (!st) st = build_derived(m);
+  if (!st) st = tsgi_model_check_extremes(m);
   if (st) {
     free_derived(m);
     if (st == TSG_ERR_NOMEM && !m->err[0]) snprintf(m->err, sizeof m->err, "out of memory");
