@@ -482,7 +482,7 @@ static int modes_figures(const char *dir, const tsg_model *m, const tsg_modes_re
     double amp = 0.1 * size, T = 1.0 / md->frequency_hz, times[3] = {0, T / 4, T / 2};
     for (int f = 0; f < 3; f++)
       for (int i = 0; i < 3 * N; i++)
-        xyz[(size_t)f * 3 * N + i] =
+        xyz[(size_t)f * 3 * (size_t)N + (size_t)i] =
             r->xyz[i] + amp * cos(2 * 3.14159265358979 * times[f] / T) * md->shape[i];
     tsg_structure_views v = {N,  3, times, xyz, info.bars, bn, info.strings,
                              sn, 0, 0,     0,   {0, 0, 0}, 0,  0};

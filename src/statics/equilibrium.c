@@ -66,9 +66,9 @@ double tsgs_balance(const tsg_model *m, const double *n, const double *t0, doubl
   const int nm = tsgs_members(m), nr = m->nr;
   if ((double)nr * nm > 2e7) return -1;
   int ld = nr > nm ? nr : nm;
-  double *A = malloc(sizeof(double) * ((size_t)nr * nm + 1)),
+  double *A = malloc(sizeof(double) * ((size_t)nr * (size_t)nm + 1)),
          *len = malloc(sizeof(double) * (size_t)(nm + 1));
-  double *A2 = malloc(sizeof(double) * ((size_t)nr * nm + 1)),
+  double *A2 = malloc(sizeof(double) * ((size_t)nr * (size_t)nm + 1)),
          *r = calloc((size_t)ld + 1, sizeof(double));
   double *f = malloc(sizeof(double) * (size_t)m->ncoord),
          *fr = malloc(sizeof(double) * (size_t)(nr + 1));
@@ -79,13 +79,13 @@ double tsgs_balance(const tsg_model *m, const double *n, const double *t0, doubl
   for (int i = 0; i < nr; i++) {
     double s = -fr[i];
     for (int j = 0; j < nm && t0; j++)
-      s -= A[(size_t)j * nr + i] * t0[j];
+      s -= A[(size_t)j * (size_t)nr + (size_t)i] * t0[j];
     r[i] = s;
   }
   for (int j = 0; j < nm; j++) {
     double wj = tsgs_is_string(m, j) ? 1.0 : 1e3; /* W⁻¹: bars weigh 1e-3 */
     for (int i = 0; i < nr; i++)
-      A2[(size_t)j * nr + i] = A[(size_t)j * nr + i] * wj;
+      A2[(size_t)j * (size_t)nr + (size_t)i] = A[(size_t)j * (size_t)nr + (size_t)i] * wj;
   }
   lapack_int rank = 0;
   if (nr > 0 && LAPACKE_dgelsd(LAPACK_COL_MAJOR, nr, nm, 1, A2, nr, r, ld, sv, 1e-12, &rank))
@@ -96,7 +96,7 @@ double tsgs_balance(const tsg_model *m, const double *n, const double *t0, doubl
   for (int i = 0; i < nr; i++) {
     double s = fr[i];
     for (int j = 0; j < nm; j++)
-      s += A[(size_t)j * nr + i] * t[j];
+      s += A[(size_t)j * (size_t)nr + (size_t)i] * t[j];
     res = fmax(res, fabs(s));
   }
 done:
@@ -118,7 +118,7 @@ static void initial_lambda(tsgs_newton *w, const tsg_model *m, double *x) {
   int ld = nr > nb ? nr : nb;
   double *R = malloc(sizeof(double) * (size_t)(nr + nb)),
          *n = malloc(sizeof(double) * (size_t)m->ncoord);
-  double *G = calloc((size_t)nr * nb, sizeof(double)),
+  double *G = calloc((size_t)nr * (size_t)nb, sizeof(double)),
          *g = malloc(sizeof(double) * (size_t)m->ncoord);
   double *rhs = calloc((size_t)ld, sizeof(double)), *sv = malloc(sizeof(double) * (size_t)ld);
   if (R && n && G && g && rhs && sv) {
@@ -130,7 +130,7 @@ static void initial_lambda(tsgs_newton *w, const tsg_model *m, double *x) {
         g[6 * i + k] = -b;
         g[6 * i + 3 + k] = b;
       }
-      tsgs_reduce(m, g, G + (size_t)i * nr);
+      tsgs_reduce(m, g, G + (size_t)i * (size_t)nr);
     }
     for (int i = 0; i < nr; i++)
       rhs[i] = -R[i];

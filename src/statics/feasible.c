@@ -39,7 +39,7 @@ double tsgs_feasible_lp(const tsg_model *m, const double *Q, int s, double *q) {
     double sg = tsgs_is_string(m, j) ? 1.0 : -1.0;
     for (int k = 0; k < s; k++) {
       ind[k + 1] = k + 1;
-      val[k + 1] = sg * Q[(size_t)k * nm + j];
+      val[k + 1] = sg * Q[(size_t)k * (size_t)nm + (size_t)j];
       sum[k] += val[k + 1];
     }
     ind[s + 1] = s + 1;
@@ -62,7 +62,7 @@ double tsgs_feasible_lp(const tsg_model *m, const double *Q, int s, double *q) {
     for (int j = 0; j < nm; j++) {
       double v = 0;
       for (int k = 0; k < s; k++)
-        v += Q[(size_t)k * nm + j] * glp_get_col_prim(lp, k + 1);
+        v += Q[(size_t)k * (size_t)nm + (size_t)j] * glp_get_col_prim(lp, k + 1);
       q[j] = v;
     }
   } else if (glp_get_status(lp) == GLP_NOFEAS) {

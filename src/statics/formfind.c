@@ -73,16 +73,16 @@ static int make_joints(const tsg_model *m, joints *J) {
 
 static void free_dmat(const tsg_model *m, const joints *J, const double *q, double *D) {
   const int nj = J->nj;
-  memset(D, 0, sizeof(double) * (size_t)nj * nj);
+  memset(D, 0, sizeof(double) * (size_t)nj * (size_t)nj);
   for (int j = 0; j < tsgs_members(m); j++) {
     int a, b;
     tsgs_member_ends(m, j, &a, &b);
     int ja = J->joint[a], jb = J->joint[b];
     if (ja == jb) continue;
-    D[(size_t)ja * nj + ja] += q[j];
-    D[(size_t)jb * nj + jb] += q[j];
-    D[(size_t)ja * nj + jb] -= q[j];
-    D[(size_t)jb * nj + ja] -= q[j];
+    D[(size_t)ja * (size_t)nj + (size_t)ja] += q[j];
+    D[(size_t)jb * (size_t)nj + (size_t)jb] += q[j];
+    D[(size_t)ja * (size_t)nj + (size_t)jb] -= q[j];
+    D[(size_t)jb * (size_t)nj + (size_t)ja] -= q[j];
   }
 }
 
@@ -105,7 +105,7 @@ static tsg_status find_bar_density(const tsg_model *m, double *q, char *err, siz
   tsg_status st = TSG_OK;
   if (make_joints(m, &J)) st = TSG_ERR_NOMEM;
   if (!st) {
-    D = malloc(sizeof(double) * ((size_t)J.nj * J.nj + 1));
+    D = malloc(sizeof(double) * ((size_t)J.nj * (size_t)J.nj + 1));
     ev = malloc(sizeof(double) * ((size_t)J.nj + 1));
     if (!D || !ev) st = TSG_ERR_NOMEM;
   }
@@ -145,7 +145,7 @@ static tsg_status find_bar_density(const tsg_model *m, double *q, char *err, siz
 /* D over the free classes and the right-hand side r (fixed neighbours, loads). */
 static void class_system(const tsg_model *m, const double *q, double *D, double *r) {
   const int nr = m->nr;
-  memset(D, 0, sizeof(double) * (size_t)nr * nr);
+  memset(D, 0, sizeof(double) * (size_t)nr * (size_t)nr);
   memset(r, 0, sizeof(double) * (size_t)nr);
   for (int c = 0; c < m->ncoord; c++)
     if (m->coord_class[c] >= 0) r[m->coord_class[c]] += m->w[c];
@@ -160,9 +160,9 @@ static void class_system(const tsg_model *m, const double *q, double *D, double 
       for (int s = 0; s < 2; s++) {
         int self = end[s][0], other = end[s][1];
         if (self < 0) continue;
-        D[(size_t)self * nr + self] += q[j];
+        D[(size_t)self * (size_t)nr + (size_t)self] += q[j];
         if (other >= 0)
-          D[(size_t)other * nr + self] -= q[j];
+          D[(size_t)other * (size_t)nr + (size_t)self] -= q[j];
         else
           r[self] += q[j] * fixed[s];
       }
@@ -250,16 +250,16 @@ typedef struct {
 static tsg_status project(const tsg_model *m, double *D, const double *r, double *X, double tol,
                           ff_info *fi) {
   const int nr = m->nr;
-  double *D0 = malloc(sizeof(double) * ((size_t)nr * nr + 1)),
+  double *D0 = malloc(sizeof(double) * ((size_t)nr * (size_t)nr + 1)),
          *ev = malloc(sizeof(double) * ((size_t)nr + 1));
   double *res = malloc(sizeof(double) * ((size_t)nr + 1));
   tsg_status st = (!D0 || !ev || !res) ? TSG_ERR_NOMEM : TSG_OK;
   if (!st) {
-    memcpy(D0, D, sizeof(double) * (size_t)nr * nr);
+    memcpy(D0, D, sizeof(double) * (size_t)nr * (size_t)nr);
     for (int i = 0; i < nr; i++) {
       double s = -r[i];
       for (int j = 0; j < nr; j++)
-        s += D0[(size_t)j * nr + i] * X[j];
+        s += D0[(size_t)j * (size_t)nr + (size_t)i] * X[j];
       res[i] = s;
     }
     if (sym_eig(nr, D, ev, 1)) st = TSG_ERR_INTERNAL;
@@ -268,7 +268,7 @@ static tsg_status project(const tsg_model *m, double *D, const double *r, double
     double big = nr ? fmax(fabs(ev[0]), fabs(ev[nr - 1])) : 0;
     fi->nullity = 0;
     for (int k = 0; k < nr; k++) {
-      const double *v = D + (size_t)k * nr;
+      const double *v = D + (size_t)k * (size_t)nr;
       if (!(fabs(ev[k]) > tol * big)) {
         fi->nullity++;
         continue;
@@ -284,7 +284,7 @@ static tsg_status project(const tsg_model *m, double *D, const double *r, double
     for (int i = 0; i < nr; i++) {
       double s = -r[i];
       for (int j = 0; j < nr; j++)
-        s += D0[(size_t)j * nr + i] * X[j];
+        s += D0[(size_t)j * (size_t)nr + (size_t)i] * X[j];
       fi->residual = fmax(fi->residual, fabs(s));
     }
   }
@@ -360,7 +360,7 @@ tsg_status tsg_formfind(const tsg_model *m, const tsg_formfind_options *o, tsg_f
   r->members = nm;
   r->xyz = malloc(sizeof(double) * 3 * ((size_t)m->n_nodes + 1));
   r->force_densities = malloc(sizeof(double) * ((size_t)nm + 1));
-  double *D = malloc(sizeof(double) * ((size_t)nr * nr + 1)),
+  double *D = malloc(sizeof(double) * ((size_t)nr * (size_t)nr + 1)),
          *rhs = malloc(sizeof(double) * ((size_t)nr + 1));
   double *X = malloc(sizeof(double) * ((size_t)nr + 1)),
          *n = malloc(sizeof(double) * (size_t)m->ncoord);

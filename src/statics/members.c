@@ -121,8 +121,8 @@ static void rigid_full(const tsg_model *m, const double *n, double *Uf) {
       ax[d] = 1;
       v3_cross(ax, r, w);
       for (int k = 0; k < 3; k++) {
-        Uf[(size_t)d * nc + 3 * e + k] = (k == d);
-        Uf[(size_t)(3 + d) * nc + 3 * e + k] = w[k];
+        Uf[(size_t)d * (size_t)nc + (size_t)(3 * e + k)] = (k == d);
+        Uf[(size_t)(3 + d) * (size_t)nc + (size_t)(3 * e + k)] = w[k];
       }
     }
   }
@@ -147,7 +147,8 @@ int tsgs_rigid_modes(const tsg_model *m, const double *n, double *R) {
     for (int d = 0; d < 6; d++) {
       int r = 0;
       for (int c = 0; c < nc; c++)
-        if (m->coord_class[c] < 0) Fx[(size_t)d * nfix + r++] = Uf[(size_t)d * nc + c];
+        if (m->coord_class[c] < 0)
+          Fx[(size_t)d * (size_t)nfix + (size_t)r++] = Uf[(size_t)d * (size_t)nc + (size_t)c];
     }
     double svf[6] = {0};
     int info = tsgs_svd(nfix, 6, Fx, svf, 'N', NULL, 'A', VT);
@@ -173,10 +174,10 @@ int tsgs_rigid_modes(const tsg_model *m, const double *n, double *R) {
     for (int c = 0; c < nc; c++) {
       double s = 0;
       for (int d = 0; d < 6; d++)
-        s += Uf[(size_t)d * nc + c] * Nk[6 * k + d];
+        s += Uf[(size_t)d * (size_t)nc + (size_t)c] * Nk[6 * k + d];
       full[c] = s;
     }
-    tsgs_reduce(m, full, Rr + (size_t)k * nr);
+    tsgs_reduce(m, full, Rr + (size_t)k * (size_t)nr);
   }
   free(full);
   if (kn == 0 || nr == 0) {

@@ -46,9 +46,10 @@ void tsg_modes_result_free(tsg_modes_result *r) {
 /* Tangent basis T (nr × dof) of the bar-length constraints; returns dof or −1. */
 static int tangent_basis(const tsg_model *m, const double *n, double **Tout) {
   const int nr = m->nr, nb = m->nb;
-  double *GP = calloc((size_t)nb * nr + 1, sizeof(double)), *g = calloc((size_t)m->ncoord, 8);
+  double *GP = calloc((size_t)nb * (size_t)nr + 1, sizeof(double)),
+         *g = calloc((size_t)m->ncoord, 8);
   double *row = malloc(sizeof(double) * ((size_t)nr + 1));
-  double *VT = malloc(sizeof(double) * ((size_t)nr * nr + 1));
+  double *VT = malloc(sizeof(double) * ((size_t)nr * (size_t)nr + 1));
   double *sv = malloc(sizeof(double) * ((size_t)(nb < nr ? nb : nr) + 1));
   int dof = -1;
   if (!GP || !g || !row || !VT || !sv) goto done;
@@ -61,7 +62,7 @@ static int tangent_basis(const tsg_model *m, const double *n, double **Tout) {
     }
     tsgs_reduce(m, g, row);
     for (int j = 0; j < nr; j++)
-      GP[(size_t)j * nb + i] = row[j];
+      GP[(size_t)j * (size_t)nb + (size_t)i] = row[j];
   }
   int rank = 0;
   if (nb > 0 && nr > 0) {
@@ -72,14 +73,14 @@ static int tangent_basis(const tsg_model *m, const double *n, double **Tout) {
       VT[j] = (j % (nr + 1)) == 0;
   }
   dof = nr - rank;
-  double *T = malloc(sizeof(double) * ((size_t)nr * dof + 1));
+  double *T = malloc(sizeof(double) * ((size_t)nr * (size_t)dof + 1));
   if (!T) {
     dof = -1;
     goto done;
   }
   for (int k = 0; k < dof; k++) /* rows rank.. of VT */
     for (int j = 0; j < nr; j++)
-      T[(size_t)k * nr + j] = VT[(size_t)j * nr + (size_t)(rank + k)];
+      T[(size_t)k * (size_t)nr + (size_t)j] = VT[(size_t)j * (size_t)nr + (size_t)(rank + k)];
   *Tout = T;
 done:
   free(GP);
@@ -96,8 +97,8 @@ static void atb(int r, int p, int q, const double *A, const double *B, double *C
     for (int i = 0; i < p; i++) {
       double s = 0;
       for (int k = 0; k < r; k++)
-        s += A[(size_t)i * r + k] * B[(size_t)j * r + k];
-      C[(size_t)j * p + i] = s;
+        s += A[(size_t)i * (size_t)r + (size_t)k] * B[(size_t)j * (size_t)r + (size_t)k];
+      C[(size_t)j * (size_t)p + (size_t)i] = s;
     }
 }
 
@@ -107,7 +108,7 @@ static void mode_full(const tsg_model *m, const double *T, int dof, const double
   for (int i = 0; i < m->nr; i++) {
     double s = 0;
     for (int k = 0; k < dof; k++)
-      s += T[(size_t)k * m->nr + i] * z[k];
+      s += T[(size_t)k * (size_t)m->nr + (size_t)i] * z[k];
     q[i] = s;
   }
   tsgs_expand(m, q, full, 1);
@@ -156,7 +157,7 @@ static tsg_status make_mode(const lin *L, int c, double mu, tsg_mode *md) {
     free(rd);
     return TSG_ERR_NOMEM;
   }
-  mode_full(m, L->T, L->dof, L->V + (size_t)c * L->dof, q, full);
+  mode_full(m, L->T, L->dof, L->V + (size_t)c * (size_t)L->dof, q, full);
   double mm = mass_dot(m, L->n, full, full, L->fluid);
   for (int d = 0; d < 3; d++) {
     for (int e = 0; e < m->ncoord; e++)
@@ -199,36 +200,40 @@ static void damping(const lin *L, const int *idx, int r, tsg_mode *modes) {
     bmax = fmax(bmax, fabs(L->B[i]));
   if (!(bmax > 0) || r == 0) return;
   int N = 2 * r;
-  double *Y = malloc(sizeof(double) * (size_t)dof * r),
-         *AY = malloc(sizeof(double) * (size_t)dof * r);
-  double *BY = malloc(sizeof(double) * (size_t)dof * r), *C = calloc((size_t)N * N, sizeof(double));
+  double *Y = malloc(sizeof(double) * (size_t)dof * (size_t)r),
+         *AY = malloc(sizeof(double) * (size_t)dof * (size_t)r);
+  double *BY = malloc(sizeof(double) * (size_t)dof * (size_t)r),
+         *C = calloc((size_t)N * (size_t)N, sizeof(double));
   double *wr = malloc(sizeof(double) * (size_t)N), *wi = malloc(sizeof(double) * (size_t)N);
-  double *VR = malloc(sizeof(double) * (size_t)N * N), *sv = malloc(sizeof(double) * (size_t)dof);
-  double *Yc = malloc(sizeof(double) * (size_t)dof * r),
-         *rhs = malloc(sizeof(double) * (size_t)dof * 2 * r);
+  double *VR = malloc(sizeof(double) * (size_t)N * (size_t)N),
+         *sv = malloc(sizeof(double) * (size_t)dof);
+  double *Yc = malloc(sizeof(double) * (size_t)dof * (size_t)r),
+         *rhs = malloc(sizeof(double) * (size_t)dof * 2 * (size_t)r);
   if (!Y || !AY || !BY || !C || !wr || !wi || !VR || !sv || !Yc || !rhs) goto done;
   for (int k = 0; k < r; k++)
-    memcpy(Y + (size_t)k * dof, L->V + (size_t)idx[k] * dof, sizeof(double) * (size_t)dof);
+    memcpy(Y + (size_t)k * (size_t)dof, L->V + (size_t)idx[k] * (size_t)dof,
+           sizeof(double) * (size_t)dof);
   for (int k = 0; k < r; k++)
     for (int i = 0; i < dof; i++) {
       double sa = 0, sb = 0;
       for (int j = 0; j < dof; j++) {
-        sa += L->A[(size_t)j * dof + i] * Y[(size_t)k * dof + j];
-        sb += L->B[(size_t)j * dof + i] * Y[(size_t)k * dof + j];
+        sa += L->A[(size_t)j * (size_t)dof + (size_t)i] * Y[(size_t)k * (size_t)dof + (size_t)j];
+        sb += L->B[(size_t)j * (size_t)dof + (size_t)i] * Y[(size_t)k * (size_t)dof + (size_t)j];
       }
-      rhs[(size_t)k * dof + i] = sa;
-      rhs[(size_t)(r + k) * dof + i] = sb;
+      rhs[(size_t)k * (size_t)dof + (size_t)i] = sa;
+      rhs[(size_t)(r + k) * (size_t)dof + (size_t)i] = sb;
     }
-  memcpy(Yc, Y, sizeof(double) * (size_t)dof * r);
+  memcpy(Yc, Y, sizeof(double) * (size_t)dof * (size_t)r);
   lapack_int rank;
   if (LAPACKE_dgelsd(LAPACK_COL_MAJOR, dof, r, 2 * r, Yc, dof, rhs, dof, sv, 1e-12, &rank))
     goto done;
   /* rhs rows 0..r−1 now hold [Y⁺AY, Y⁺BY] */
   for (int k = 0; k < r; k++) {
-    C[(size_t)(r + k) * N + k] = 1.0; /* ż */
+    C[(size_t)(r + k) * (size_t)N + (size_t)k] = 1.0; /* ż */
     for (int i = 0; i < r; i++) {
-      C[(size_t)k * N + r + i] = rhs[(size_t)k * dof + i];
-      C[(size_t)(r + k) * N + r + i] = rhs[(size_t)(r + k) * dof + i];
+      C[(size_t)k * (size_t)N + (size_t)(r + i)] = rhs[(size_t)k * (size_t)dof + (size_t)i];
+      C[(size_t)(r + k) * (size_t)N + (size_t)(r + i)] =
+          rhs[(size_t)(r + k) * (size_t)dof + (size_t)i];
     }
   }
   if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', N, C, N, wr, wi, NULL, 1, VR, N)) goto done;
@@ -237,7 +242,8 @@ static void damping(const lin *L, const int *idx, int r, tsg_mode *modes) {
   char *taken = calloc((size_t)r, 1);
   if (!taken) goto done;
   for (int k = 0; k < r; k++) {
-    double w0 = 2 * TSG_PI * modes[k].frequency_hz, z = -rhs[(size_t)(r + k) * dof + k] / (2 * w0);
+    double w0 = 2 * TSG_PI * modes[k].frequency_hz,
+           z = -rhs[(size_t)(r + k) * (size_t)dof + (size_t)k] / (2 * w0);
     modes[k].damping_ratio = z;
     modes[k].damped_frequency_hz = z < 1 ? modes[k].frequency_hz * sqrt(1 - z * z) : 0.0;
   }
@@ -247,7 +253,8 @@ static void damping(const lin *L, const int *idx, int r, tsg_mode *modes) {
     double bv = -1;
     for (int k = 0; k < r; k++) { /* z part of the eigenvector */
       if (wi[e] > 0 && taken[k]) continue;
-      double re = VR[(size_t)e * N + k], im = wi[e] > 0 ? VR[(size_t)(e + 1) * N + k] : 0.0;
+      double re = VR[(size_t)e * (size_t)N + (size_t)k],
+             im = wi[e] > 0 ? VR[(size_t)(e + 1) * (size_t)N + (size_t)k] : 0.0;
       if (hypot(re, im) > bv) bv = hypot(re, im), best = k;
     }
     if (best < 0 || (wi[e] == 0 && taken[best])) continue; /* the second of a real pair */
@@ -278,10 +285,10 @@ done:
 /* Eigen-decomposition of A, modes sorted into the three lists. */
 static tsg_status classify(lin *L, double zero_tol, tsg_modes_result *r) {
   const int dof = L->dof;
-  double *Ac = malloc(sizeof(double) * ((size_t)dof * dof + 1));
+  double *Ac = malloc(sizeof(double) * ((size_t)dof * (size_t)dof + 1));
   L->wr = malloc(sizeof(double) * ((size_t)dof + 1));
   L->wi = malloc(sizeof(double) * ((size_t)dof + 1));
-  L->V = malloc(sizeof(double) * ((size_t)dof * dof + 1));
+  L->V = malloc(sizeof(double) * ((size_t)dof * (size_t)dof + 1));
   r->modes = calloc((size_t)dof + 1, sizeof(tsg_mode));
   r->zero_modes = calloc((size_t)dof + 1, sizeof(tsg_mode));
   r->unstable = calloc((size_t)dof + 1, sizeof(tsg_mode));
@@ -290,7 +297,7 @@ static tsg_status classify(lin *L, double zero_tol, tsg_modes_result *r) {
   if (!Ac || !L->wr || !L->wi || !L->V || !r->modes || !r->zero_modes || !r->unstable || !idx)
     st = TSG_ERR_NOMEM;
   if (!st && dof > 0) {
-    memcpy(Ac, L->A, sizeof(double) * (size_t)dof * dof);
+    memcpy(Ac, L->A, sizeof(double) * (size_t)dof * (size_t)dof);
     if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', dof, Ac, dof, L->wr, L->wi, NULL, 1, L->V, dof))
       st = TSG_ERR_INTERNAL;
   }
@@ -383,8 +390,8 @@ tsg_status tsg_modes(const tsg_model *m, const tsg_modes_options *o, tsg_modes_r
   if (!st) {
     Aq = malloc(sizeof(double) * sz);
     Av = malloc(sizeof(double) * sz);
-    L.A = malloc(sizeof(double) * ((size_t)L.dof * L.dof + 1));
-    L.B = malloc(sizeof(double) * ((size_t)L.dof * L.dof + 1));
+    L.A = malloc(sizeof(double) * ((size_t)L.dof * (size_t)L.dof + 1));
+    L.B = malloc(sizeof(double) * ((size_t)L.dof * (size_t)L.dof + 1));
     if (!Aq || !Av || !L.A || !L.B) st = TSG_ERR_NOMEM;
   }
   if (!st && L.dof > 0) st = tsgi_linearize(mm, n, L.T, L.dof, Aq, Av);

@@ -243,7 +243,7 @@ static tsg_status dense_step(tsgs_newton *w, const double *R, double *dx) {
   if (!st) {
     for (int j = 0; j < N; j++)
       for (int p = w->Ap[j]; p < w->Ap[j + 1]; p++)
-        J[(size_t)j * N + (size_t)w->Ai[p]] = w->Ax[p];
+        J[(size_t)j * (size_t)N + (size_t)w->Ai[p]] = w->Ax[p];
     for (int i = 0; i < N; i++)
       b[i] = -R[i];
     lapack_int rank = 0;

@@ -93,7 +93,8 @@ static tsg_status null_space(const tsg_model *m, double *A, const double *len, d
   }
   for (int k = 0; k < s; k++) /* rows rank.. of VT, as force densities */
     for (int j = 0; j < nm; j++)
-      r->basis[(size_t)k * nm + j] = VT[(size_t)j * nm + (size_t)(r->rank + k)] / len[j];
+      r->basis[(size_t)k * (size_t)nm + (size_t)j] =
+          VT[(size_t)j * (size_t)nm + (size_t)(r->rank + k)] / len[j];
   free(VT);
   return orthonormalise(nm, s, r->basis) ? TSG_ERR_INTERNAL : TSG_OK;
 }
@@ -140,7 +141,8 @@ tsg_status tsg_prestress(const tsg_model *m, const double *xyz, const tsg_prestr
   r->members = nm;
   r->dof = nr;
   size_t nc = (size_t)m->ncoord;
-  double *n = malloc(sizeof(double) * nc), *A = malloc(sizeof(double) * ((size_t)nr * nm + 1));
+  double *n = malloc(sizeof(double) * nc),
+         *A = malloc(sizeof(double) * ((size_t)nr * (size_t)nm + 1));
   double *len = malloc(sizeof(double) * ((size_t)nm + 1)),
          *R = malloc(sizeof(double) * 6 * (nc + 1));
   r->force_densities = calloc((size_t)nm + 1, sizeof(double));
