@@ -29,6 +29,17 @@ void tsgp_c_numeric_end(tsgp_c_numeric *r);
 /// vsnprintf() in the C numeric locale.
 int tsgp_vsnprintf(char *buf, size_t size, const char *fmt, va_list ap);
 
+/// Smallest span of a linear axis relative to the magnitude of its values: with PLplot's
+/// 7-digit tick labels, a narrower range (e.g. z of a planar model, or 1000 + 1e-9) would
+/// give equal or overlapping tick labels.
+#define TSGP_MIN_SPAN 1e-3
+/// Widen [lo, hi] about its centre to at least TSGP_MIN_SPAN · max(|lo|, |hi|) (1 if both 0).
+void tsgp_min_span(double *lo, double *hi);
+
+/// More members than this: per-member figures (bar-length and fixed-node errors) draw
+/// envelopes over the members (max, 90th percentile, median) instead of one curve each.
+#define TSGP_ENVELOPE_MEMBERS 50
+
 static inline double v3_norm(const double *a) {
   return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
 }

@@ -278,9 +278,20 @@ static void panel_y_range(const tsg_panel *p, double *lo, double *hi) {
     *lo -= d;
     *hi += d;
   } else {
+    tsgp_min_span(lo, hi);
+    span = *hi - *lo;
     *lo -= 0.05 * span;
     *hi += 0.05 * span;
   }
+}
+
+void tsgp_min_span(double *lo, double *hi) {
+  const double mag = fmax(fabs(*lo), fabs(*hi));
+  const double min = mag > 0 ? TSGP_MIN_SPAN * mag : 1.0;
+  if (!(*hi - *lo < min)) return;
+  const double c = 0.5 * (*lo + *hi);
+  *lo = c - 0.5 * min;
+  *hi = c + 0.5 * min;
 }
 
 /* The entries a panel's legend shows: its own list, or its curves. */
@@ -415,6 +426,7 @@ tsg_status tsg_plot_figure(const char *path, const tsg_figure *fig, char *err, s
   }
   if (!any_t) tlo = 0, thi = 1;
   if (thi <= tlo) tlo -= 0.5, thi += 0.5;
+  tsgp_min_span(&tlo, &thi); /* t from 1000 s to 1000.000001 s: ticks would collapse */
 
   session s;
   tsg_status st = session_begin(&s, path, width, height, err, err_size);

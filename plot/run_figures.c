@@ -302,6 +302,46 @@ static tsg_status draw_overlays(const tsg_run_plot *req, tsg_run_plot_result *re
   return TSG_OK;
 }
 
+static int cmp_double(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* For more than TSGP_ENVELOPE_MEMBERS members, replace the n series of e (series-major,
+ * n_t values each) by three envelopes over the members at each time: the max, the 90th
+ * and the 50th percentile (nearest rank; non-finite values count as the largest), with
+ * labels in text/labels. Returns the number of series now in e (n or 3), -1 without
+ * memory. */
+static int envelopes(tsg_run_plot_result *res, const char *fig, const char *what, double *e, int n,
+                     int n_t, char *text, const char **labels) {
+  if (n <= TSGP_ENVELOPE_MEMBERS) return n;
+  double *row = malloc(sizeof(double) * (size_t)n), *env = malloc(sizeof(double) * 3 * (size_t)n_t);
+  if (!row || !env) return free(row), free(env), -1;
+  static const double q[3] = {1.0, 0.9, 0.5};
+  for (int k = 0; k < n_t; k++) {
+    for (int b = 0; b < n; b++) {
+      const double v = e[(size_t)b * (size_t)n_t + (size_t)k];
+      row[b] = isnan(v) ? INFINITY : v;
+    }
+    qsort(row, (size_t)n, sizeof *row, cmp_double);
+    for (int j = 0; j < 3; j++)
+      env[(size_t)j * (size_t)n_t + (size_t)k] = row[(int)ceil(q[j] * n) - 1];
+  }
+  memcpy(e, env, sizeof(double) * 3 * (size_t)n_t);
+  free(row);
+  free(env);
+  tsg_snprintf(text, 64, "max over the %d %s", n, what);
+  tsg_snprintf(text + 64, 64, "90th percentile");
+  tsg_snprintf(text + 128, 64, "median");
+  for (int j = 0; j < 3; j++)
+    labels[j] = text + 64 * j;
+  note(res,
+       "%s: %d %s (more than %d): envelopes (max, 90th percentile, median) instead of one "
+       "curve per member",
+       fig, n, what, TSGP_ENVELOPE_MEMBERS);
+  return 3;
+}
+
 static tsg_status draw_bar_errors(const tsg_run_plot *req, tsg_run_plot_result *res, char *err,
                                   size_t err_size) {
   const tsg_model *m = req->model;
@@ -332,7 +372,12 @@ static tsg_status draw_bar_errors(const tsg_run_plot *req, tsg_run_plot_result *
     labels[b] = text + 64 * b;
   }
   snprintf(title, sizeof title, "Bar length error: %s", req->label ? req->label : "run");
-  st = tsg_plot_log_series(path, title, "|‖n#dj#u - n#di#u‖ - l(0)| (m)", tr->t, tr->n_rows, nb, e,
+  const int ns = envelopes(res, "bar_length_error.png", "bars", e, nb, tr->n_rows, text, labels);
+  if (ns < 0) {
+    st = tsgp_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  st = tsg_plot_log_series(path, title, "|‖n#dj#u - n#di#u‖ - l(0)| (m)", tr->t, tr->n_rows, ns, e,
                            labels, err, err_size);
   if (!st) written(res, path);
 done:
@@ -384,7 +429,13 @@ static tsg_status draw_fixed_errors(const tsg_run_plot *req, tsg_run_plot_result
     labels[f] = text + 64 * f;
   }
   snprintf(title, sizeof title, "Fixed-node error: %s", req->label ? req->label : "run");
-  st = tsg_plot_log_series(path, title, "‖n#di#u(t) - n#di#u(0)‖ (m)", tr->t, tr->n_rows, nf, e,
+  const int ns =
+      envelopes(res, "fixed_node_error.png", "fixed nodes", e, nf, tr->n_rows, text, labels);
+  if (ns < 0) {
+    st = tsgp_errf(err, err_size, TSG_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  st = tsg_plot_log_series(path, title, "‖n#di#u(t) - n#di#u(0)‖ (m)", tr->t, tr->n_rows, ns, e,
                            labels, err, err_size);
   if (!st) written(res, path);
 done:

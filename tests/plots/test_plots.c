@@ -588,6 +588,78 @@ static void test_cli(void) {
   tsg_model_destroy(&m);
 }
 
+/* Issue #13 §5: a large, flat, far-moving model. A 5 × 4 grid of prisms (60 bars, 5 m ×
+ * 4 m × 0.5 m) drifting 50 m along x in 1 s with sub-micrometre bar-length errors: the
+ * bar-length figure draws envelopes over the 60 bars (a note says so), the time-lapse
+ * frames the whole motion, and an axis of values 1000 + 1e-9 sin t is drawn. */
+static void test_large_flat_moving(void) {
+  tsg_grid_def d = tsg_default_grid();
+  d.nx = 5;
+  d.ny = 4;
+  tsg_model *m = NULL;
+  char err[512] = "";
+  CHECK_OK(tsg_generate_grid(&d, &m, err, sizeof err));
+  if (m) CHECK_OK(tsg_model_finalize(m));
+  tsg_model_info info;
+  if (!m || tsg_model_get_info(m, &info)) return;
+  CHECK(info.bars == 60);
+  const int n = info.nodes, rows = 21;
+  double *p0 = malloc(sizeof(double) * 3 * (size_t)n);
+  tsg_model_get_nodes(m, p0);
+  mkdir("grid_run", 0777);
+  FILE *f = fopen("grid_run/trajectory.csv", "w");
+  CHECK(f != NULL && p0 != NULL);
+  if (!f || !p0) return;
+  fputs("t", f);
+  for (int i = 1; i <= n; i++)
+    fprintf(f, ",n%d_x,n%d_y,n%d_z", i, i, i);
+  for (int i = 1; i <= n; i++)
+    fprintf(f, ",n%d_vx,n%d_vy,n%d_vz", i, i, i);
+  fputc('\n', f);
+  for (int k = 0; k < rows; k++) {
+    const double t = 0.05 * k;
+    fprintf(f, "%.17g", t);
+    for (int i = 0; i < n; i++)
+      for (int c = 0; c < 3; c++)
+        fprintf(f, ",%.17g", p0[3 * i + c] + (c == 0 ? 50.0 * t : 0.0) + 1e-7 * t * sin(i + c));
+    for (int i = 0; i < 3 * n; i++)
+      fprintf(f, ",%.17g", i % 3 == 0 ? 50.0 : 0.0);
+    fputc('\n', f);
+  }
+  fclose(f);
+  tsg_trajectory tr;
+  CHECK_OK(tsg_trajectory_read("grid_run/trajectory.csv", &tr, err, sizeof err));
+  tsg_run_plot req;
+  memset(&req, 0, sizeof req);
+  req.dir = "grid_run";
+  req.run = &tr;
+  req.label = "grid drifting 50 m";
+  req.model = m;
+  static tsg_run_plot_result res;
+  tsg_status st = tsg_plot_run(&req, &res, err, sizeof err);
+  CHECK_OK(st);
+  if (st) fprintf(stderr, "%s\n", err);
+  int envelope = 0;
+  for (int k = 0; k < res.n_notes; k++)
+    envelope |= strstr(res.notes[k], "bar_length_error.png: 60 bars") != NULL &&
+                strstr(res.notes[k], "envelopes") != NULL;
+  CHECK(envelope);
+  CHECK(png_ok("grid_run/bar_length_error.png", 1200, 900, 8000));
+  CHECK(png_ok("grid_run/timelapse.png", 1800, 600, 8000));
+  CHECK(png_ok("grid_run/coordinates.png", 1200, 900, 8000));
+
+  double t[50], y[50];
+  for (int k = 0; k < 50; k++)
+    t[k] = 0.1 * k, y[k] = 1000.0 + 1e-9 * sin(t[k]);
+  const char *yl[1] = {"y (m)"};
+  CHECK_OK(tsg_plot_series("grid_run/narrow.png", "1000 m + 1 nm", yl, 1, t, 50, 1, y, NULL, err,
+                           sizeof err));
+  CHECK(png_ok("grid_run/narrow.png", 1200, 900, 8000));
+  tsg_trajectory_free(&tr);
+  free(p0);
+  tsg_model_destroy(&m);
+}
+
 int main(void) {
   RUN(test_csv_roundtrip);
   RUN(test_csv_truncated);
@@ -596,6 +668,7 @@ int main(void) {
   RUN(test_run_figures);
   RUN(test_other_runs);
   RUN(test_drawing);
+  RUN(test_large_flat_moving);
   RUN(test_cli);
   return TSG_TEST_DONE();
 }
