@@ -48,9 +48,9 @@ tsg_status tsgi_modes(const tsg_model *m, const double *n, tsgi_mode *modes, int
         st = tsgi_dyn_eval(d, 0.0, nf, vf, NULL, sgn ? a2 : a1);
       }
       /* column j: d/dy_j of [q̇; q̈] */
-      if (j >= nr) J[(size_t)j * N + (size_t)(j - nr)] = 1.0;
+      if (j >= nr) J[(size_t)j * (size_t)N + (size_t)(j - nr)] = 1.0;
       for (int i = 0; i < nr; i++)
-        J[(size_t)j * N + (size_t)(nr + i)] = (a1[i] - a2[i]) / (2 * h);
+        J[(size_t)j * (size_t)N + (size_t)(nr + i)] = (a1[i] - a2[i]) / (2 * h);
     }
   }
   if (!st) {
@@ -104,7 +104,7 @@ tsg_status tsgi_linearize(const tsg_model *m, const double *n, const double *T, 
     scale = fmax(scale, m->L[i]);
   if (!st) tsgi_reduce(m, n, q);
   for (int j = 0; j < k && !st; j++) {
-    const double *t = T + (size_t)j * nr;
+    const double *t = T + (size_t)j * (size_t)nr;
     for (int kind = 0; kind < 2 && !st; kind++) { /* 0: positions, 1: velocities */
       double h = kind ? 1e-6 : 1e-6 * scale;
       for (int sgn = 0; sgn < 2 && !st; sgn++) {
@@ -120,7 +120,7 @@ tsg_status tsgi_linearize(const tsg_model *m, const double *n, const double *T, 
         }
         st = tsgi_dyn_eval(d, 0.0, nf, vf, NULL, sgn ? a2 : a1);
       }
-      double *out = (kind ? Av : Aq) + (size_t)j * nr;
+      double *out = (kind ? Av : Aq) + (size_t)j * (size_t)nr;
       for (int i = 0; i < nr && !st; i++)
         out[i] = (a1[i] - a2[i]) / (2 * h);
     }

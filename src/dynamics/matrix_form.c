@@ -203,17 +203,19 @@ static tsg_status mf_alloc(mf_work *k) {
   const int nb = k->nb, nn = k->nn, ns = k->ns, nf = k->nf;
   const size_t s3b = 3 * (size_t)nb, s3n = 3 * (size_t)nn, snc = (size_t)k->nc;
   const size_t dim = 3 * snc;
-  size_t total = 2 * (size_t)nb * nn + (size_t)ns * nn + (size_t)nn * snc + (size_t)nb * nf +
-                 11 * s3n + 18 * s3b + 3 * (size_t)nb + 9 * (size_t)nb + 3 * (size_t)ns +
-                 3 * (size_t)ns + (size_t)ns + 3 * (size_t)nf + (size_t)nf + (size_t)nn * nn +
-                 (size_t)ns * nn + dim * dim + dim + 3 * snc + 3 * snc + 16;
+  size_t total = 2 * (size_t)nb * (size_t)nn + (size_t)ns * (size_t)nn + (size_t)nn * snc +
+                 (size_t)nb * (size_t)nf + 11 * s3n + 18 * s3b + 3 * (size_t)nb + 9 * (size_t)nb +
+                 3 * (size_t)ns + 3 * (size_t)ns + (size_t)ns + 3 * (size_t)nf + (size_t)nf +
+                 (size_t)nn * (size_t)nn + (size_t)ns * (size_t)nn + dim * dim + dim + 3 * snc +
+                 3 * snc + 16;
   k->mem = calloc(total, sizeof(double));
   k->ipiv = malloc(sizeof(lapack_int) * (dim + 1));
   if (!k->mem || !k->ipiv) return TSG_ERR_NOMEM;
   double *cur = k->mem;
 #define TAKE(len) (cur += (len), cur - (len))
-  k->Cb = TAKE((size_t)nb * nn), k->Cr = TAKE((size_t)nb * nn), k->Cs = TAKE((size_t)ns * nn);
-  k->P = TAKE((size_t)nn * snc), k->Q = TAKE((size_t)nb * nf);
+  k->Cb = TAKE((size_t)nb * (size_t)nn), k->Cr = TAKE((size_t)nb * (size_t)nn),
+  k->Cs = TAKE((size_t)ns * (size_t)nn);
+  k->P = TAKE((size_t)nn * snc), k->Q = TAKE((size_t)nb * (size_t)nf);
   k->N = TAKE(s3n), k->Nd = TAKE(s3n), k->F0 = TAKE(s3n), k->F = TAKE(s3n);
   k->Ndd0 = TAKE(s3n), k->Ndd = TAKE(s3n), k->G = TAKE(s3n), k->LG = TAKE(s3n);
   k->big = TAKE(s3n);
@@ -222,7 +224,7 @@ static tsg_status mf_alloc(mf_work *k) {
   k->l2 = TAKE((size_t)nb), k->mbv = TAKE((size_t)nb), k->Minv = TAKE(9 * (size_t)nb);
   k->S = TAKE(3 * (size_t)ns), k->Sd = TAKE(3 * (size_t)ns), k->gz = TAKE((size_t)ns);
   k->Rel = TAKE(3 * (size_t)nf), k->eta = TAKE((size_t)nf);
-  k->CsG = TAKE((size_t)nn * nn), k->GCs = TAKE((size_t)ns * nn);
+  k->CsG = TAKE((size_t)nn * (size_t)nn), k->GCs = TAKE((size_t)ns * (size_t)nn);
   k->Sys = TAKE(dim * dim), k->rhs = TAKE(dim), k->NP = TAKE(3 * snc), k->Om = TAKE(3 * snc);
   mf_ctx w = {nb,   nn,   k->Cb, k->Cr, k->B, k->Bd, k->l2, k->mbv, k->Minv,
               NULL, NULL, NULL,  NULL,  NULL, NULL,  NULL,  NULL,   NULL};
@@ -317,7 +319,7 @@ static void mf_strings(mf_work *k) {
     double ls = sqrt(ls2);
     k->gz[s] = ls > m->s_l0[s] ? m->s_k[s] * (1.0 - m->s_l0[s] / ls) + m->s_mu[s] * sds / ls2 : 0.0;
   }
-  memcpy(k->GCs, k->Cs, sizeof(double) * (size_t)ns * nn); /* ⌊γ + ζ⌋ Cs */
+  memcpy(k->GCs, k->Cs, sizeof(double) * (size_t)ns * (size_t)nn); /* ⌊γ + ζ⌋ Cs */
   for (int s = 0; s < ns; s++)
     for (int c = 0; c < nn; c++)
       k->GCs[s * nn + c] *= k->gz[s];

@@ -110,7 +110,7 @@ static double measure_period(tsg_sim *s, int nd, int comp, double x_eq, double d
   for (long k = 0; k <= steps; k++) {
     double t = (double)k * dt;
     if (tsg_sim_advance(s, t)) {
-      CHECK(!"advance failed");
+      CHECK(0 && "advance failed");
       fprintf(stderr, "  %s\n", tsg_sim_error(s));
       break;
     }

@@ -72,8 +72,9 @@ static double solve_residual(tsgi_ldl *f, const double *A, int n, const int *Ap,
 }
 
 static void check_pattern(const char *name, int n, int bs, int band, int stride) {
-  int *Ap = malloc(sizeof(int) * ((size_t)n + 1)), *Ai = malloc(sizeof(int) * (size_t)n * n);
-  double *A = malloc(sizeof(double) * (size_t)n * n);
+  int *Ap = malloc(sizeof(int) * ((size_t)n + 1)),
+      *Ai = malloc(sizeof(int) * (size_t)n * (size_t)n);
+  double *A = malloc(sizeof(double) * (size_t)n * (size_t)n);
   upper_pattern(n, bs, band, stride, Ap, Ai);
   tsgi_ldl *f = NULL;
   CHECK_OK(tsgi_ldl_analyze(n, Ap, Ai, &f));

@@ -145,7 +145,7 @@ static void run_audit(tsg_model *m, double ca, double t_end, audit *out) {
   out->H0n = sqrt(dot(H0, H0));
   for (int j = 1; j <= (int)(t_end / 0.05 + 0.5); j++) {
     if (tsg_sim_advance(s, 0.05 * j)) {
-      CHECK(!"advance failed");
+      CHECK(0 && "advance failed");
       break;
     }
     tsg_sim_get_energy(s, &e);

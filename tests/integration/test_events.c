@@ -100,9 +100,9 @@ static int run(const tsg_model *m, tsg_method method, double rtol, double *xyz, 
     v[3 * i + 1] = 0.0;
     v[3 * i + 2] = -1.5 - 3.0 * r[0];
   }
-  int rc = tsg_sim_set_state(s, x, v);
+  int rc = (int)tsg_sim_set_state(s, x, v);
   for (int k = 1; k <= 60 && !rc; k++)
-    rc = tsg_sim_advance(s, T_END * k / 60);
+    rc = (int)tsg_sim_advance(s, T_END * k / 60);
   if (rc) fprintf(stderr, "%s rtol %g: %s\n", method_name(method), rtol, tsg_sim_error(s));
   tsg_sim_get_state(s, xyz, NULL);
   tsg_sim_get_stats(s, st);
