@@ -593,12 +593,13 @@ static tsg_status dense_lu(tsgi_dyn *d) {
 static tsg_status dense_pi(tsgi_dyn *d) {
   dense_ws *w = &d->dn;
   const int nc = d->nc;
-  for (int j = 0; j < nc; j++)
-    for (int i = 0; i <= j; i++) {
+  const size_t un = (size_t)nc;
+  for (size_t j = 0; j < un; j++)
+    for (size_t i = 0; i <= j; i++) {
       double s = 0;
-      for (int k = 0; k < nc; k++)
-        s += w->A[(size_t)k * nc + i] * w->A[(size_t)k * nc + j];
-      w->Pi[(size_t)j * nc + i] = w->Pi[(size_t)i * nc + j] = s;
+      for (size_t k = 0; k < un; k++)
+        s += w->A[k * un + i] * w->A[k * un + j];
+      w->Pi[j * un + i] = w->Pi[i * un + j] = s;
     }
   double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'U', nc, w->Pi, nc, w->work);
   if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', nc, w->Pi, nc) != 0) return TSG_ERR_SINGULAR;
@@ -610,10 +611,10 @@ static tsg_status dense_pi(tsgi_dyn *d) {
   if (!(rcond > 1e-13)) return TSG_ERR_SINGULAR;
   if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', nc, 1, w->Pi, nc, w->phi, nc) != 0)
     return TSG_ERR_SINGULAR;
-  for (int j = 0; j < nc; j++) {
+  for (size_t j = 0; j < un; j++) {
     double s = 0;
-    for (int k = 0; k < nc; k++)
-      s += w->A[(size_t)j * nc + k] * w->phi[k];
+    for (size_t k = 0; k < un; k++)
+      s += w->A[j * un + k] * w->phi[k];
     w->x[j] = s;
   }
   return TSG_OK;
