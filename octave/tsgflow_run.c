@@ -8,8 +8,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "mex.h"
 #include "tsgflow.h"
+#include <mex.h> /* Octave's (or MATLAB's) system header */
 
 static double opt_num(const mxArray *o, const char *name, double dflt) {
   const mxArray *f = o ? mxGetField(o, 0, name) : NULL;
@@ -17,32 +17,66 @@ static double opt_num(const mxArray *o, const char *name, double dflt) {
 }
 
 static void options(const mxArray *o, tsg_sim_options *s) {
-  static const char *const names[] = {"dp45", "verner65", "fehlberg78", "bdf"};
   s->t_end = opt_num(o, "t_end", s->t_end);
   s->output_dt = opt_num(o, "output_dt", s->output_dt);
   s->rtol = opt_num(o, "rtol", s->rtol);
   s->atol = opt_num(o, "atol", s->atol);
   const mxArray *m = o ? mxGetField(o, 0, "method") : NULL;
   if (!m) return;
+  /* the one method table (tsg_method_from_name); a name the library refuses (fehlberg78)
+     is refused by tsg_sim_create with its reason */
   char *name = mxIsChar(m) ? mxArrayToString(m) : NULL;
-  int found = 0;
-  for (int i = 0; name && i < 4; i++)
-    if (!strcmp(name, names[i])) s->method = (tsg_method)i, found = 1;
+  int found = name && tsg_method_from_name(name, &s->method) == TSG_OK;
   mxFree(name);
-  if (!found) mexErrMsgIdAndTxt("tsgflow:opts", "opts.method: dp45, verner65, fehlberg78 or bdf");
+  if (!found) {
+    char list[256] = "";
+    for (int i = 0; tsg_method_name((tsg_method)i); i++)
+      strncat(strncat(list, i ? ", " : "", 8), tsg_method_name((tsg_method)i), 32);
+    mexErrMsgIdAndTxt("tsgflow:opts", "opts.method: one of %s", list);
+  }
+}
+
+/* every field of tsg_energy, in its order */
+static const char *energy_names[] = {"kinetic",
+                                     "strings",
+                                     "gravity",
+                                     "ground",
+                                     "loads",
+                                     "total",
+                                     "work_damping",
+                                     "work_fluid",
+                                     "work_ground",
+                                     "work_friction",
+                                     "work_fluid_dissipation",
+                                     "work_fluid_exchange",
+                                     "fluid_kinetic"};
+enum { NE = (int)(sizeof energy_names / sizeof energy_names[0]) };
+
+static void energy_row(const tsg_energy *en, double *ev) {
+  const double v[NE] = {en->kinetic,
+                        en->strings,
+                        en->gravity,
+                        en->ground,
+                        en->loads,
+                        en->total,
+                        en->work_damping,
+                        en->work_fluid,
+                        en->work_ground,
+                        en->work_friction,
+                        en->work_fluid_dissipation,
+                        en->work_fluid_exchange,
+                        en->fluid_kinetic};
+  memcpy(ev, v, sizeof v);
 }
 
 static mxArray *energy_struct(const double *e, long T) {
-  static const char *names[] = {"kinetic",     "strings",      "gravity",      "ground",
-                                "loads",       "total",        "work_damping", "work_fluid",
-                                "work_ground", "work_friction"};
-  mxArray *s = mxCreateStructMatrix(1, 1, 10, names);
-  for (int k = 0; k < 10; k++) {
+  mxArray *s = mxCreateStructMatrix(1, 1, NE, energy_names);
+  for (int k = 0; k < NE; k++) {
     mxArray *a = mxCreateDoubleMatrix((mwSize)T, 1, mxREAL);
     double *p = mxGetPr(a);
     for (long t = 0; t < T; t++)
-      p[t] = e[t * 10 + k];
-    mxSetField(s, 0, names[k], a);
+      p[t] = e[t * NE + k];
+    mxSetField(s, 0, energy_names[k], a);
   }
   return s;
 }
@@ -91,7 +125,7 @@ static mxArray *run(tsg_model *m, tsg_sim *sim, const tsg_sim_options *o) {
   mxArray *S = mxCreateDoubleMatrix((mwSize)T, (mwSize)in.strings, mxREAL);
   mxArray *tt = mxCreateDoubleMatrix((mwSize)T, 1, mxREAL);
   double *x = mxMalloc(sizeof(double) * (6 * (size_t)in.nodes + (size_t)in.strings + 1));
-  double *e = mxMalloc(sizeof(double) * 10 * (size_t)T);
+  double *e = mxMalloc(sizeof(double) * NE * (size_t)T);
   tsg_status st = TSG_OK;
   long k = 0;
   for (; k <= K + extra && !st; k++) {
@@ -106,9 +140,7 @@ static mxArray *run(tsg_model *m, tsg_sim *sim, const tsg_sim_options *o) {
     put_row(mxGetPr(P), x, k, T, in.nodes), put_row(mxGetPr(V), x + 3 * in.nodes, k, T, in.nodes);
     for (int s = 0; s < in.strings; s++)
       mxGetPr(S)[k + T * s] = x[6 * in.nodes + s];
-    double ev[10] = {en.kinetic, en.strings,      en.gravity,    en.ground,      en.loads,
-                     en.total,   en.work_damping, en.work_fluid, en.work_ground, en.work_friction};
-    memcpy(e + 10 * k, ev, sizeof ev);
+    energy_row(&en, e + NE * k);
   }
   static const char *names[] = {"t", "positions", "velocities", "tensions", "energy", "summary"};
   mxArray *r = mxCreateStructMatrix(1, 1, 6, names);

@@ -74,11 +74,9 @@ static PyObject *model_sim_options(pytsg_model *self, PyObject *unused) {
   (void)unused;
   tsg_sim_options o;
   tsg_model_sim_options(self->m, &o);
-  static const char *const methods[] = {"dp45", "verner65", "fehlberg78", "bdf"};
-  int mi = (int)o.method;
+  const char *method = tsg_method_name(o.method);
   return Py_BuildValue("{s:d,s:d,s:s,s:d,s:d}", "t_end", o.t_end, "output_dt", o.output_dt,
-                       "method", mi >= 0 && mi < 4 ? methods[mi] : "?", "rtol", o.rtol, "atol",
-                       o.atol);
+                       "method", method ? method : "?", "rtol", o.rtol, "atol", o.atol);
 }
 
 static PyObject *model_save(pytsg_model *self, PyObject *args) {
@@ -149,6 +147,18 @@ static PyObject *py_energy_terms(PyObject *self, PyObject *unused) {
   return l;
 }
 
+/* every name of the one method table (tsg_method_name), in enum order */
+static PyObject *py_methods(PyObject *self, PyObject *unused) {
+  (void)self, (void)unused;
+  PyObject *l = PyList_New(0);
+  for (int i = 0; l && tsg_method_name((tsg_method)i); i++) {
+    PyObject *s = PyUnicode_FromString(tsg_method_name((tsg_method)i));
+    if (!s || PyList_Append(l, s)) Py_CLEAR(l);
+    Py_XDECREF(s);
+  }
+  return l;
+}
+
 static PyMethodDef module_methods[] = {
     {"load", py_load, METH_VARARGS, "load(path, text, overrides) -> CModel"},
     {"version", py_version, METH_NOARGS, "library version"},
@@ -161,6 +171,9 @@ static PyMethodDef module_methods[] = {
      "modal analysis"},
     {"prestress", (PyCFunction)(void (*)(void))pytsg_prestress, METH_VARARGS | METH_KEYWORDS,
      "self-stress analysis"},
+    {"generate", pytsg_generate, METH_VARARGS, "generate(kind, {option: text}) -> (CModel, text)"},
+    {"generators", pytsg_generators, METH_NOARGS, "[(kind, options, flags)]"},
+    {"methods", py_methods, METH_NOARGS, "names of the integration methods"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module_def = {PyModuleDef_HEAD_INIT, .m_name = "_tsgflow",

@@ -51,5 +51,8 @@ PyObject *pytsg_simulate(PyObject *self, PyObject *args, PyObject *kw);
 PyObject *pytsg_equilibrium(PyObject *self, PyObject *args, PyObject *kw);
 PyObject *pytsg_modes(PyObject *self, PyObject *args, PyObject *kw);
 PyObject *pytsg_prestress(PyObject *self, PyObject *args, PyObject *kw);
+/* generate.c: the generators */
+PyObject *pytsg_generate(PyObject *self, PyObject *args);
+PyObject *pytsg_generators(PyObject *self, PyObject *unused);
 
 #endif

@@ -304,7 +304,7 @@ static PyObject *simobj_time(pysim *self, void *closure) {
 }
 
 /* A per-string getter that may call the controller. */
-static PyObject *strings_get(pysim *self, tsg_status (*get)(tsg_sim *, double *)) {
+static PyObject *strings_get(pysim *self, tsg_status (*get)(const tsg_sim *, double *)) {
   if (ready(self)) return NULL;
   npy_intp dims[1] = {self->ctl.strings};
   PyObject *a = pytsg_array(1, dims, NULL);
@@ -317,22 +317,14 @@ static PyObject *strings_get(pysim *self, tsg_status (*get)(tsg_sim *, double *)
   return a;
 }
 
-static tsg_status get_tensions(tsg_sim *s, double *out) {
-  return tsg_sim_get_tensions(s, out);
-}
-
-static tsg_status get_rest(tsg_sim *s, double *out) {
-  return tsg_sim_get_rest_lengths(s, out);
-}
-
 static PyObject *simobj_tensions(pysim *self, void *closure) {
   (void)closure;
-  return strings_get(self, get_tensions);
+  return strings_get(self, tsg_sim_get_tensions);
 }
 
 static PyObject *simobj_rest(pysim *self, void *closure) {
   (void)closure;
-  return strings_get(self, get_rest);
+  return strings_get(self, tsg_sim_get_rest_lengths);
 }
 
 static PyObject *simobj_energy(pysim *self, void *closure) {

@@ -54,8 +54,19 @@ static const struct {
 } energy_terms[] = {
 #define E(f)                                                                                       \
   { #f, offsetof(tsg_energy, f) }
-    E(kinetic),      E(strings),    E(gravity),     E(ground),       E(loads), E(total),
-    E(work_damping), E(work_fluid), E(work_ground), E(work_friction)
+    E(kinetic),
+    E(strings),
+    E(gravity),
+    E(ground),
+    E(loads),
+    E(total),
+    E(work_damping),
+    E(work_fluid),
+    E(work_ground),
+    E(work_friction),
+    E(work_fluid_dissipation),
+    E(work_fluid_exchange),
+    E(fluid_kinetic)
 #undef E
 };
 
@@ -107,12 +118,18 @@ static int parse_name(PyObject *name, const char *what, const char *const *names
   return -1;
 }
 
+/* the one method table (tsg_method_from_name): a name there that the library refuses
+   (fehlberg78) is refused by tsg_sim_create with its reason */
 int pytsg_method(PyObject *name, tsg_method *out) {
-  static const char *const names[] = {"dp45", "verner65", "fehlberg78", "bdf"};
-  int v = (int)*out;
-  if (parse_name(name, "method", names, 4, &v)) return -1;
-  *out = (tsg_method)v;
-  return 0;
+  if (!name || name == Py_None) return 0;
+  const char *s = PyUnicode_Check(name) ? PyUnicode_AsUTF8(name) : NULL;
+  if (!s) {
+    PyErr_SetString(PyExc_TypeError, "method must be a string");
+    return -1;
+  }
+  if (tsg_method_from_name(s, out) == TSG_OK) return 0;
+  PyErr_Format(PyExc_ValueError, "unknown method '%s'", s);
+  return -1;
 }
 
 int pytsg_solver(PyObject *name, tsg_solver *out) {

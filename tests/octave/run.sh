@@ -18,6 +18,17 @@ ok = T == rows(c) && max(abs(r.t - c(:,1))) <= 1e-12 && ...
      max(max(abs(p - c(:, 2:1+3*N)))) <= 1e-12 && max(max(abs(v - c(:, 2+3*N:1+6*N)))) <= 1e-12;
 ok = ok && r.summary.steps == $steps && strcmp(r.summary.status, 'ok') && ...
      isequal(size(r.tensions), [T 9]) && numel(r.energy.total) == T;
+% every field of tsg_energy (include/tsgflow.h), the fluid books adding up
+ef = regexp(fileread('$SRC/include/tsgflow.h'), 'typedef struct \\{((?:(?!typedef)[\\s\\S])*?)\\} tsg_energy;', 'tokens', 'once');
+ef = regexp(ef{1}, '^\\s*double\\s+(\\w+);', 'tokens', 'lineanchors'); ef = cellfun(@(c) c{1}, ef, 'UniformOutput', false);
+ok = ok && isequal(sort(fieldnames(r.energy)), sort(ef(:))) && numel(ef) == 13 && ...
+     max(abs(r.energy.work_fluid - r.energy.work_fluid_dissipation - r.energy.work_fluid_exchange)) <= 1e-9 && ...
+     all(r.energy.work_fluid_dissipation <= 1e-12) && any(r.energy.fluid_kinetic > 0);
+try
+  tsgflow_run('$M', struct('t_end', 0.01, 'method', 'euler')); ok = false;
+catch e
+  ok = ok && ~isempty(strfind(e.message, 'rk4, verlet'));
+end
 try
   tsgflow_run('$SRC/tests/bad-input/bar-mass-string.yaml'); ok = false;
 catch e

@@ -6,6 +6,7 @@ library's message, no memory grows over 1,000 simulate calls, and the rest of th
 import csv
 import math
 import os
+import re
 import subprocess
 import threading
 import time
@@ -264,8 +265,104 @@ def test_statics():
     assert ps["self_stress_states"] == ps["members"] - ps["rank"]
 
 
-def test_generate_says_it_is_not_available():
-    # the public generators (include/tsgflow_generators.h) are not wrapped yet: generate()
-    # must say so instead of returning anything
-    with pytest.raises(NotImplementedError, match="generators"):
-        tsgflow.generate("prism", fluid="water")
+def cli_generate(tmp_path, kind, *args):
+    out = tmp_path / (kind + ".yaml")
+    subprocess.run([BIN, "generate", kind, *args, "-o", str(out)], check=True)
+    return tsgflow.load(str(out))
+
+
+def test_generated_prism_equals_the_cli(tmp_path):
+    # tsgflow.generate("prism", fluid="water") is `tsgflow generate prism --fluid water`:
+    # the same nodes, members, rest lengths and trajectory (1e-12 over 0.3 s)
+    m = tsgflow.generate("prism", fluid="water")
+    c = cli_generate(tmp_path, "prism", "--fluid", "water")
+    assert np.array_equal(m.nodes, c.nodes)
+    assert np.array_equal(m.bars, c.bars) and np.array_equal(m.strings, c.strings)
+    assert np.max(np.abs(m.rest_lengths - c.rest_lengths)) <= 1e-12
+    assert m.simulation == c.simulation
+    rm, rc = tsgflow.simulate(m, t_end=0.3), tsgflow.simulate(c, t_end=0.3)
+    assert rm.time.shape == rc.time.shape and len(rm.time) > 10
+    assert np.max(np.abs(rm.positions - rc.positions)) <= 1e-12
+    assert np.max(np.abs(rm.velocities - rc.velocities)) <= 1e-12
+    # and the module's run of it equals the CLI's run of the CLI's file
+    t, pos, _ = run_cli(str(tmp_path / "prism.yaml"), tmp_path / "run", "--t-end", "0.3")
+    assert np.max(np.abs(rm.positions - pos)) <= 1e-12
+
+
+@pytest.mark.parametrize("kind,py,cli", [
+    ("prism", dict(bars=4, twist=130, fix_bottom=True, gravity=9.81),
+     ["--bars", "4", "--twist", "130", "--fix-bottom", "--gravity", "9.81"]),
+    ("tower", dict(stages=2, klass=None, bar_mass=0.3, ground=True, lift=0.1),
+     ["--stages", "2", "--bar-mass", "0.3", "--ground", "--lift", "0.1"]),
+    ("icosahedron", dict(radius=0.7, fluid="water", flow_velocity=[0.5, 0, 0], buoyancy=True),
+     ["--radius", "0.7", "--fluid", "water", "--flow-velocity", "0.5,0,0", "--buoyancy"]),
+    ("tbar", dict(q=1, angle=20, method="bdf", rtol=1e-6), ["--q", "1", "--angle", "20",
+                                                              "--method", "bdf", "--rtol", "1e-6"]),
+    ("dbar", dict(q=2, length=2.0), ["--q", "2", "--length", "2"]),
+    ("grid", dict(nx=2, ny=1, gamma_link=1.5, t_end=0.7), ["--nx", "2", "--ny", "1",
+                                                            "--gamma-link", "1.5", "--t-end", "0.7"]),
+])
+def test_every_generator_equals_the_cli(tmp_path, kind, py, cli):
+    py = {k: v for k, v in py.items() if v is not None}
+    m, c = tsgflow.generate(kind, **py), cli_generate(tmp_path, kind, *cli)
+    assert np.array_equal(m.nodes, c.nodes) and np.array_equal(m.strings, c.strings)
+    assert np.array_equal(m.bars, c.bars) and m.info == c.info
+    assert np.max(np.abs(m.rest_lengths - c.rest_lengths)) <= 1e-12
+    assert m.simulation == c.simulation
+    assert tsgflow.loads(m.to_yaml()).nodes.tolist() == m.nodes.tolist()
+
+
+@pytest.mark.parametrize("kind", ["prism", "tower", "icosahedron", "tbar", "dbar", "grid"])
+def test_generator_options_are_the_clis(kind):
+    # every option of `tsgflow generate KIND --help` (but -o/--help) and no other
+    out = subprocess.run([BIN, "generate", kind, "--help"], check=True, capture_output=True,
+                         text=True).stdout
+    cli = {w[2:] for w in re.findall(r"^\s+(--[a-z][a-z0-9-]*)", out, re.M)}
+    cli -= {"output", "help", "name"}
+    assert set(tsgflow._generate.options(kind)) == cli
+    assert kind in tsgflow.GENERATORS
+
+
+def test_generate_errors_raise():
+    with pytest.raises(ValueError, match="unknown kind"):
+        tsgflow.generate("cube")
+    with pytest.raises(ValueError, match="unknown option 'bogus'"):
+        tsgflow.generate("prism", bogus=1)
+    with pytest.raises(ValueError, match="bars must be in 3"):
+        tsgflow.generate("prism", bars=2)
+    with pytest.raises(ValueError, match="height must be > 0"):
+        tsgflow.generate("prism", height=-1)
+    with pytest.raises(ValueError, match="fluid must be water or none"):
+        tsgflow.generate("prism", fluid="oil")
+
+
+def test_method_names_are_the_librarys():
+    # the one table of src/core/names.c: fehlberg78 left the menu (refused with the
+    # reason), rk4 and verlet are fixed-step methods
+    assert tsgflow._tsgflow.methods() == ["dp45", "verner65", "fehlberg78", "bdf", "rk4",
+                                          "verlet"]
+    m = tsgflow.load(os.path.join(PAPER, "ex1_free_vacuum.yaml"))
+    for method in ("rk4", "verlet"):
+        r = tsgflow.simulate(m, t_end=0.05, method=method)
+        assert r.summary["status"] == "ok" and r.time[-1] == 0.05
+    with pytest.raises(tsgflow.Error, match="fehlberg78"):
+        tsgflow.simulate(m, t_end=0.05, method="fehlberg78")
+    with pytest.raises(ValueError, match="unknown method"):
+        tsgflow.simulate(m, t_end=0.05, method="euler")
+
+
+def test_energy_has_every_field_of_tsg_energy():
+    # every double of include/tsgflow.h's tsg_energy is a key of r.energy (and no other)
+    with open(os.path.join(SRC, "include", "tsgflow.h")) as f:
+        h = f.read()
+    body = h[:h.index("} tsg_energy;")]
+    body = body[body.rindex("typedef struct {"):]
+    fields = re.findall(r"^\s*double\s+(\w+);", body, re.M)
+    assert "fluid_kinetic" in fields and "work_fluid_exchange" in fields
+    r = tsgflow.simulate(tsgflow.load(os.path.join(PAPER, "ex1_free_water.yaml")), t_end=0.2)
+    assert set(r.energy) == set(fields)
+    e = r.energy
+    # the fluid books: work_fluid = dissipation + exchange, dissipation <= 0
+    assert np.max(np.abs(e["work_fluid"] - e["work_fluid_dissipation"]
+                         - e["work_fluid_exchange"])) <= 1e-9
+    assert np.all(e["work_fluid_dissipation"] <= 1e-12)
