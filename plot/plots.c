@@ -851,14 +851,15 @@ tsg_status tsg_plot_structure_3d(const char *path, const char *title, const tsg_
   const double frame_w = 1.0 / nf - 0.01, aspect = frame_w * width / ((vy1 - vy0) * height);
   double w[4];
   views_window(&b, aspect, w);
-  /* tick steps: labels about 3 character heights apart along each projected axis */
+  /* tick steps: labels about 3 character heights apart along each projected axis; an axis
+   * too short on the page for two labels (a flat or far-moving model) gets about one */
   const double px_per_unit = frame_w * width / (w[1] - w[0]);
   const double axis_px[3] = {b.bx * hypot(b.ca, b.sa * b.sl) * px_per_unit,
                              b.by * hypot(b.sa, b.ca * b.sl) * px_per_unit,
                              b.bz * b.cl * px_per_unit};
   double step[3];
   for (int c = 0; c < 3; c++)
-    step[c] = nice_step(b.hi[c] - b.lo[c], fmin(5.0, fmax(2.0, axis_px[c] / CH(2.9))));
+    step[c] = nice_step(b.hi[c] - b.lo[c], fmin(5.0, fmax(1.0, axis_px[c] / CH(2.9))));
 
   for (int f = 0; f < nf; f++) {
     const double vx0 = (double)f / nf + 0.005, vx1 = vx0 + frame_w;
