@@ -16,7 +16,8 @@ static void usage(FILE *f) {
           "usage: tsgflow plot DIR [--nodes LIST] [--times LIST] [--model FILE]\n"
           "                        [--label NAME] [--compare DIR2 [--label2 NAME]]\n"
           "\n"
-          "Draw the figures of a run: reads DIR/trajectory.csv and the run's model\n"
+          "Draw the figures of a run: reads DIR/trajectory.csv (or DIR/results.h5 of an\n"
+          "HDF5 run) and the run's model\n"
           "(DIR/model.yaml, written by `tsgflow run`, or --model FILE) and writes PNG\n"
           "files into DIR, listing them on stdout:\n"
           "  coordinates.png          x, y, z (m) of the chosen nodes against time (s)\n"
@@ -109,7 +110,39 @@ static int is_dir(const char *path) {
   return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
 }
 
-/* Read DIR/trajectory.csv; prints the error and returns an exit status on failure. */
+/* Read DIR/results.h5 (a run without trajectory.csv) into @p tr: the figures need every
+ * node's positions and velocities, so a run that recorded a selection is refused. */
+static int read_results_h5(const char *dir, tsg_trajectory *tr) {
+  char err[512];
+  tsg_results r;
+  memset(&r, 0, sizeof r);
+  tsg_status st = tsg_results_read(dir, &r, err, sizeof err);
+  if (st) {
+    fprintf(stderr, "tsgflow plot: %s\n", err);
+    return cli_exit_for(st);
+  }
+  int all = r.vel != NULL && r.rows > 0;
+  for (int i = 0; all && i < r.nodes; i++)
+    all = r.node_ids[i] == i + 1;
+  if (!all) {
+    fprintf(stderr,
+            "tsgflow plot: %s/results.h5: the figures need the positions and velocities of "
+            "every node (record them with --quantities positions,velocities and no node "
+            "selection)\n",
+            dir);
+    tsg_results_free(&r);
+    return EXIT_USAGE;
+  }
+  memset(tr, 0, sizeof *tr);
+  tr->n_nodes = r.nodes, tr->n_rows = r.rows;
+  tr->t = r.t, tr->pos = r.xyz, tr->vel = r.vel; /* same layout, ownership moves */
+  r.t = r.xyz = r.vel = NULL;
+  tsg_results_free(&r);
+  return EXIT_OK;
+}
+
+/* Read DIR/trajectory.csv (or DIR/results.h5 when the run wrote HDF5 only); prints the
+ * error and returns an exit status on failure. */
 static int read_run(const char *dir, tsg_trajectory *tr) {
   if (!is_dir(dir)) {
     fprintf(stderr, "tsgflow plot: %s: %s\n", dir,
@@ -120,6 +153,11 @@ static int read_run(const char *dir, tsg_trajectory *tr) {
   if (snprintf(path, sizeof path, "%s/trajectory.csv", dir) >= (int)sizeof path) {
     fprintf(stderr, "tsgflow plot: %s: path too long\n", dir);
     return EXIT_USAGE;
+  }
+  if (access(path, F_OK) != 0) {
+    char h5[4096];
+    if (snprintf(h5, sizeof h5, "%s/results.h5", dir) < (int)sizeof h5 && access(h5, F_OK) == 0)
+      return read_results_h5(dir, tr);
   }
   tsg_status st = tsg_trajectory_read(path, tr, err, sizeof err);
   if (st) {
