@@ -19,7 +19,7 @@ build: deps
 
 # The main job: the paper's numerical study, into out/paper/.
 demo: build
-	@$(BUILD)/tsgflow paper -o out/paper
+	@$(BUILD)/tsgflow paper -o out/paper --movies
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -26,8 +26,7 @@
 static const struct {
   const char *name;
   tsg_method method;
-} methods[] = {{"dp45", TSG_METHOD_DP45},
-               {"verner65", TSG_METHOD_VERNER65}};
+} methods[] = {{"dp45", TSG_METHOD_DP45}, {"verner65", TSG_METHOD_VERNER65}};
 
 int main(int argc, char **argv) {
   const char *path = TSG_SOURCE_DIR "/tests/cli/data/prism_water.yaml";
@@ -81,8 +80,7 @@ int main(int argc, char **argv) {
   double amp = 0;
   for (long k = 0; k < npts; k++)
     amp = fmax(amp, bench_max_dist(ref + 3 * k, ref + 3 * (k % 3), 1));
-  printf("reference,dp45,1e-12,1e-14,%.3g,%ld,%.4f\n", bench_max_dist(ref, chk, npts), steps,
-         wref);
+  printf("reference,dp45,1e-12,1e-14,%.3g,%ld,%.4f\n", bench_max_dist(ref, chk, npts), steps, wref);
   printf("motion,nodes %d-%d,largest distance from their t = 0.01 s positions %.4g m\n", NODE_LO,
          NODE_HI, amp);
 

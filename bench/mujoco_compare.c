@@ -345,7 +345,8 @@ static void ex1(int water, int repeats, double target) {
   double wref = mj_trajectory(mm, t, NT, 4, 6, mref, &msteps);
   double diff_ref = bench_max_dist(ref, mref, npts);
   mj_deleteModel(mm);
-  printf("Ex. 1 %s: tsgflow reference (Dormand-Prince 5(4), rtol 1e-12) against MuJoCo's (RK4, h = 1e-5 "
+  printf("Ex. 1 %s: tsgflow reference (Dormand-Prince 5(4), rtol 1e-12) against MuJoCo's (RK4, h = "
+         "1e-5 "
          "s, %.2f s wall): nodes 4-6 differ by up to %.3g m.\n",
          water ? "in water" : "in vacuum", wref, diff_ref);
   printf("MuJoCo timestep scan (RK4, against its own h = 1e-5 s run):\n\n```\n");

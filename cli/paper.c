@@ -322,7 +322,7 @@ static void fmt_list(char *buf, size_t n, const int *v, int k) {
 }
 
 static void paper_usage(FILE *f) {
-  fprintf(f, "usage: tsgflow paper [-o DIR] [--output-dt DT] [--check] [--no-plots]\n"
+  fprintf(f, "usage: tsgflow paper [-o DIR] [--output-dt DT] [--check] [--no-plots] [--movies]\n"
              "\n"
              "Run the numerical study of Chen, Chen, Majji & Skelton, 'Tensegrity system\n"
              "dynamics in fluids' (§6): Ex. 1 free oscillation without and with water, Ex. 2\n"
@@ -332,7 +332,9 @@ static void paper_usage(FILE *f) {
              "  --output-dt DT  output interval, s (default 0.01; Ex. 1 and 2 are sampled at\n"
              "                  2 ms at least, their periods being 40-70 ms)\n"
              "  --check         assert the physics the study must show; exit 1 if not\n"
-             "  --no-plots      skip the figures\n");
+             "  --no-plots      skip the figures\n"
+             "  --movies        also a movie of each run, DIR/<run>/run.mp4 (tsgflow animate;\n"
+             "                  about a minute of CPU per 1000 frames)\n");
 }
 
 /* ---- the study, step by step -------------------------------------------------------- */
@@ -341,6 +343,7 @@ typedef struct {
   const char *dir;     /* output directory */
   double output_dt;    /* --output-dt, NAN: the models' own */
   int do_check, plots; /* --check, not --no-plots */
+  int movies;          /* --movies */
   tsg_model *models[NCASES];
   tsg_trajectory traj[NCASES];
   cli_run_result res[NCASES];
@@ -379,6 +382,8 @@ static int parse_args(int argc, char **argv, paper_study *S) {
       S->do_check = 1;
     } else if (!strcmp(argv[i], "--no-plots")) {
       S->plots = 0;
+    } else if (!strcmp(argv[i], "--movies")) {
+      S->movies = 1;
     } else {
       fprintf(stderr, "tsgflow paper: unknown argument '%s' (try --help)\n", argv[i]);
       return EXIT_USAGE;
@@ -715,13 +720,32 @@ static int write_report(paper_study *S) {
 
 /* The figures of the report that come from the models themselves. */
 static void model_constants(paper_study *S) {
-  double L = NAN, mb = NAN, mA = NAN;
-  tsg_model_get_bar_properties(S->models[0], &L, NULL, NULL);
-  tsg_model_get_bar_properties(S->models[1], NULL, &mb, &mA);
-  S->bar_length = L;
-  S->mb = mb;
-  S->mA = mA;
+  /* the prism's three bars are alike: bar 1 stands for them (the getter fills one value
+     per bar, hence the arrays) */
+  double L[3] = {NAN, NAN, NAN}, mb[3] = {NAN, NAN, NAN}, mA[3] = {NAN, NAN, NAN};
+  tsg_model_info info;
+  if (tsg_model_get_info(S->models[0], &info) || info.bars != 3 ||
+      tsg_model_get_info(S->models[1], &info) || info.bars != 3)
+    return;
+  tsg_model_get_bar_properties(S->models[0], L, NULL, NULL);
+  tsg_model_get_bar_properties(S->models[1], NULL, mb, mA);
+  S->bar_length = L[0];
+  S->mb = mb[0];
+  S->mA = mA[0];
   tsg_model_sim_options(S->models[0], &S->sim);
+}
+
+/* A movie of each run (tsgflow animate DIR/<run>), with --movies. */
+static int write_movies(const paper_study *S) {
+  for (int c = 0; c < NCASES; c++) {
+    char sub[4096];
+    snprintf(sub, sizeof sub, "%s/%s", S->dir, cases[c].name);
+    char name[] = "animate";
+    char *av[] = {name, sub, NULL};
+    int rc = cmd_animate(2, av);
+    if (rc) return rc;
+  }
+  return EXIT_OK;
 }
 
 int cmd_paper(int argc, char **argv) {
@@ -738,6 +762,7 @@ int cmd_paper(int argc, char **argv) {
     code = run_case(&S, c);
   if (code == EXIT_OK) model_constants(&S);
   if (code == EXIT_OK && S.plots) code = draw_figures(&S);
+  if (code == EXIT_OK && S.movies) code = write_movies(&S);
   if (code == EXIT_OK) equilibrium_modes(S.models[0], S.models[1], &S.md);
   S.wall_total = cli_wall_now() - w_start;
   if (code == EXIT_OK) code = write_report(&S);

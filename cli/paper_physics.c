@@ -163,10 +163,14 @@ static void period_of(const double *t, const double *y, int K, double *period) {
   *period = n >= 3 ? (tlast - tfirst) / (n - 1) : NAN;
 }
 
+/* Runs model @p m (which it takes over and destroys) and measures its headline figures. */
 static int run_headline(tsg_model *m, double dt, headline *h) {
   h->period = h->drift = h->contact = NAN;
   tsg_sim *s = NULL;
-  if (!m || tsg_model_finalize(m) || tsg_sim_create(m, NULL, &s, NULL, 0)) return 1;
+  if (!m || tsg_model_finalize(m) || tsg_sim_create(m, NULL, &s, NULL, 0)) {
+    tsg_model_destroy(&m);
+    return 1;
+  }
   const int K = (int)(5.0 / dt + 0.5) + 1;
   double *t = malloc(sizeof(double) * (size_t)K), *y = malloc(sizeof(double) * (size_t)K);
   double x[18], x0 = 0, x1 = 0;
@@ -190,12 +194,17 @@ static int run_headline(tsg_model *m, double dt, headline *h) {
   free(t);
   free(y);
   tsg_sim_destroy(&s);
+  tsg_model_destroy(&m);
   return rc;
 }
 
 static void reference_checks(FILE *f, const paper_physics_in *in, int *passed, int *failed) {
-  double mb = NAN, mA = NAN;
-  tsg_model_get_bar_properties(in->water, NULL, &mb, &mA);
+  /* one value per bar: the prism's three bars are alike, bar 1 stands for them */
+  double mbs[3] = {NAN, NAN, NAN}, mAs[3] = {NAN, NAN, NAN};
+  tsg_model_info info;
+  if (!tsg_model_get_info(in->water, &info) && info.bars == 3)
+    tsg_model_get_bar_properties(in->water, NULL, mbs, mAs);
+  double mb = mbs[0], mA = mAs[0];
   double pred = sqrt((mb + mA) / mb);
   pp_check(passed, failed, f, fabs(in->ratio - pred) < 0.005 * pred,
            "Ex. 1 period ratio water/vacuum %.4f equals sqrt((mb + mA)/mb) = sqrt((%.4g + "

@@ -482,8 +482,8 @@ static void print_report(const run_ctx *c, const tsg_run_summary *sum) {
          "ground %.3g J, friction %.3g J; exchanged with the fluid %.3g J, fluid kinetic energy "
          "%.3g J (balance error %.2g J)\n",
          e0->total, e1->total, 0.0 - e1->work_damping, 0.0 - e1->work_fluid_dissipation,
-         0.0 - e1->work_ground, 0.0 - e1->work_friction, e1->work_fluid_exchange,
-         e1->fluid_kinetic, e1->total - e0->total - works);
+         0.0 - e1->work_ground, 0.0 - e1->work_friction, e1->work_fluid_exchange, e1->fluid_kinetic,
+         e1->total - e0->total - works);
   printf("wrote %s (%ld rows) and %s/summary.json\n", c->main, c->rows, c->a->outdir);
 }
 

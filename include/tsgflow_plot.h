@@ -278,7 +278,6 @@ TSG_PLOT_API tsg_status tsg_plot_bar_length_errors(const tsg_model *model, const
 TSG_PLOT_API tsg_status tsg_plot_fixed_node_errors(const tsg_model *model, const tsg_trajectory *tr,
                                                    double *out);
 
-
 /* ---- Animation frames (H6, issue #13 §4: plot/animate.c) ---------------------------- */
 /// Draw one PNG per row of @p r (tsg_results_read()) of model @p m into the files named by
 /// the printf pattern @p pattern (one %d for the 0-based row), @p width × @p height pixels,
@@ -287,8 +286,8 @@ TSG_PLOT_API tsg_status tsg_plot_fixed_node_errors(const tsg_model *model, const
 /// ground, the time on each frame.
 /// @return TSG_OK; TSG_ERR_ARG (message in @p err).
 TSG_PLOT_API tsg_status tsg_plot_animation_frames(const tsg_model *m, const tsg_results *r,
-                                             const char *pattern, char view, int width,
-                                             int height, char *err, size_t err_size);
+                                                  const char *pattern, char view, int width,
+                                                  int height, char *err, size_t err_size);
 
 #ifdef __cplusplus
 }

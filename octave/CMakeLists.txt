@@ -39,4 +39,13 @@ if(TSG_BUILD_TESTS AND TSG_OCTAVE_CLI)
                    $<TARGET_FILE:tsgflow> ${PROJECT_SOURCE_DIR} ${TSG_OCT_DIR}
                    ${PROJECT_BINARY_DIR}/tests/octave-statics.work)
   set_tests_properties(octave_tsgflow_statics PROPERTIES TIMEOUT 300 LABELS octave)
+  # Under ASan the MEX files (linked with the instrumented library) are loaded into the
+  # uninstrumented octave-cli: the ASan runtime comes first, and leak detection is off for
+  # the interpreter process (the C tests check the library's own leaks).
+  if(TSG_SANITIZE AND CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE TSG_OCT_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set_property(TEST octave_tsgflow_run octave_tsgflow_statics APPEND PROPERTY ENVIRONMENT
+                 "LD_PRELOAD=${TSG_OCT_LIBASAN}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()

@@ -73,7 +73,8 @@ static void draw_frame(const tsg_model *m, const tsg_results *r, int k, char vie
   for (int s = 0; s < info.strings; s++) {
     tsg_string_def sd;
     tsg_model_get_string(m, s, &sd);
-    double t = r->tension && s < r->strings ? r->tension[(size_t)k * r->strings + s] : 1.0;
+    double t =
+        r->tension && s < r->strings ? r->tension[(size_t)k * (size_t)r->strings + (size_t)s] : 1.0;
     pllsty(t == 0.0 ? 2 : 1);
     plwidth(1);
     plcol1(tmax > 0 ? fmin(t / tmax, 1.0) : 0.5);

@@ -55,3 +55,15 @@ if(TSG_BUILD_TESTS)
   target_link_libraries(pyctl_reference PRIVATE tsgflow_static ${TSG_PRIVATE_LIBS})
   set_property(TEST python_pytest APPEND PROPERTY ENVIRONMENT "TSG_PYCTL_REF=$<TARGET_FILE:pyctl_reference>")
 endif()
+
+# Under ASan the extension is loaded into Debian's uninstrumented interpreter: the ASan
+# runtime must come first (LD_PRELOAD). CPython keeps interned objects and module state
+# until exit by design, so leak detection is off for the interpreter process; the
+# library's own leaks are checked by the C tests and by the 1,000-call RSS test here.
+if(TSG_BUILD_TESTS AND TSG_SANITIZE AND CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE TSG_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set_property(TEST python_pytest APPEND PROPERTY ENVIRONMENT
+               "LD_PRELOAD=${TSG_LIBASAN}"
+               "ASAN_OPTIONS=detect_leaks=0:quarantine_size_mb=0:thread_local_quarantine_size_kb=0")
+endif()

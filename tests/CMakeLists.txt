@@ -45,3 +45,9 @@ foreach(script ${TSG_CLI_TESTS})
     set_tests_properties(cli_${base} PROPERTIES ENVIRONMENT "TSG_SANITIZE_FLAGS=${TSG_SAN_FLAGS_STR}")
   endif()
 endforeach()
+if(TSG_SANITIZE AND TEST cli_sweep_mpi)
+  # OpenMPI unloads its components at MPI_Finalize and leaves their allocations behind
+  # (stacks in "<unknown module>" that no suppression can name): leak detection is off for
+  # the MPI sweep only; ASan and UBSan stay on, and cli_sweep checks the same code serially.
+  set_property(TEST cli_sweep_mpi APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

@@ -147,11 +147,11 @@ static void record_row(tsg_sim *sim, rows_buf *b, double t, int N, int S) {
   int E = pytsg_energy_terms();
   tsg_energy en;
   b->t[k] = t;
-  tsg_sim_get_state(sim, b->x + (size_t)k * 3 * N, b->v + (size_t)k * 3 * N);
-  tsg_sim_get_tensions(sim, b->s + (size_t)k * S);
+  tsg_sim_get_state(sim, b->x + (size_t)k * 3 * (size_t)N, b->v + (size_t)k * 3 * (size_t)N);
+  tsg_sim_get_tensions(sim, b->s + (size_t)k * (size_t)S);
   tsg_sim_get_energy(sim, &en);
   for (int i = 0; i < E; i++)
-    b->e[(size_t)k * E + i] = pytsg_energy_value(&en, i);
+    b->e[(size_t)k * (size_t)E + (size_t)i] = pytsg_energy_value(&en, i);
 }
 
 /* The output times of the CLI's run: k·dt up to t_end, t_end itself last. */

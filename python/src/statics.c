@@ -67,7 +67,7 @@ static PyObject *mode_set(const tsg_mode *m, int count, int nodes) {
     for (int k = 0; k < 3; k++)
       pe[3 * i + k] = m[i].effective_mass[k];
     for (int k = 0; k < 3 * nodes; k++)
-      ps[(size_t)3 * nodes * i + k] = m[i].shape[k];
+      ps[(size_t)3 * (size_t)nodes * (size_t)i + (size_t)k] = m[i].shape[k];
   }
   return Py_BuildValue("{s:N,s:N,s:N,s:N,s:N}", "frequency_hz", f, "damped_frequency_hz", fd,
                        "damping_ratio", z, "effective_mass", em, "shapes", sh);

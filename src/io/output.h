@@ -13,14 +13,14 @@ void tsgi_csv_row(FILE *f, double t, int nodes, const double *xyz, const double 
 
 /// What summary.json reports.
 typedef struct {
-  const char *status;     ///< "ok" or "failed" or "interrupted"
-  const char *reason;     ///< NULL when ok
-  const char *model;      ///< model file path
-  const char *model_hash; ///< identity of the model file ("fnv1a64:HEX"), NULL: none
+  const char *status;           ///< "ok" or "failed" or "interrupted"
+  const char *reason;           ///< NULL when ok
+  const char *model;            ///< model file path
+  const char *model_hash;       ///< identity of the model file ("fnv1a64:HEX"), NULL: none
   const char *const *overrides; ///< the run's --set PATH=VALUE overrides, in order (H8)
   int n_overrides;
-  const char *method;     ///< integration method name
-  const char *solver;     ///< constraint solver name
+  const char *method; ///< integration method name
+  const char *solver; ///< constraint solver name
   tsg_sim_options options;
   tsg_model_info info;
   tsg_stats stats;

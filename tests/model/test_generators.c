@@ -838,7 +838,8 @@ static void test_round_trip(void) {
   }
   tsg_model_destroy(&m);
   tsg_prism_def p = tsg_default_prism();
-  p.common.water = 1, p.common.ground = 1, p.common.gravity = 9.81, p.common.lift = 1, p.fix_bottom = 1;
+  p.common.water = 1, p.common.ground = 1, p.common.gravity = 9.81, p.common.lift = 1,
+  p.fix_bottom = 1;
   if (!tsg_generate_prism(&p, &m, NULL, 0)) round_trip(m, "prism");
   tsg_model_destroy(&m);
   tsg_tower_def t = tsg_default_tower();
