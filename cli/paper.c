@@ -45,7 +45,7 @@ static const paper_case cases[] = {
 };
 #define NCASES (int)(sizeof cases / sizeof cases[0])
 
-/* The paper's prism (MODEL.md §5) for one case. */
+/* The paper's prism (its §6) for one case. */
 static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, size_t n) {
   tsg_prism_def p = tsg_default_prism();
   p.bars = 3;
@@ -472,7 +472,7 @@ static void report_runs(const paper_study *S, FILE *f) {
   fprintf(f, "# The paper's numerical study, as tsgflow computes it\n\n");
   fprintf(f,
           "Chen, Chen, Majji & Skelton, *Tensegrity system dynamics in fluids*, §6. "
-          "The 3-bar prism of MODEL.md §5: radius 0.25 m, height 0.5 m, twist 150° "
+          "The 3-bar prism of the paper's §6: radius 0.25 m, height 0.5 m, twist 150° "
           "(bar length %.4f m), bars 0.5 kg of diameter 0.04 m, strings k = 2000 N/m, "
           "µ = 0.1 N·s/m, water ρ = 1000 kg/m³, µ = 1.0e-3 Pa·s, ct = cp = ca = 1; "
           "dp45 (ode45's pair), rtol %g, atol %g, output every %g s (Ex. 1 and 2 "

@@ -3,7 +3,7 @@
 ///
 /// The library implements the vector-form dynamics of class-1 and class-k tensegrity
 /// structures of Chen, Chen, Majji and Skelton, "Tensegrity system dynamics in fluids"
-/// (see docs/ and the project's MODEL.md). All quantities are SI: metres, kilograms,
+/// (see docs/physics.md). All quantities are SI: metres, kilograms,
 /// seconds, newtons. Node numbers in this API are 1-based, as in the paper and in model
 /// files.
 ///
@@ -186,7 +186,8 @@ typedef struct {
   double c_tangential;  ///< ct, Taylor friction coefficient (default 1)
   double c_pressure;    ///< cp, pressure-drag coefficient (default 1)
   double c_added_mass;  ///< ca, added-mass coefficient (default 1)
-  double c_coupling;    ///< coefficient of the mA (ω × vt) term (default +2, MODEL.md §2)
+  double c_coupling;    ///< coefficient of the mA (ω × vt) term (used by added_mass_model paper;
+                        ///< default +2, docs/physics.md)
   int buoyancy;         ///< beyond: nonzero adds ρ g V on each bar (default 0)
   int strip;            ///< beyond: nonzero integrates drag and Taylor friction along each
                         ///< bar (strip theory, 2 × 4 Gauss points) instead of the paper's
@@ -415,8 +416,8 @@ TSG_API tsg_status tsg_model_get_ground(const tsg_model *model, tsg_ground_def *
 /// @return TSG_OK; TSG_ERR_ARG if a pointer is NULL.
 TSG_API tsg_status tsg_model_get_fluid(const tsg_model *model, tsg_fluid_def *out);
 /// Per bar of a finalised model: the nominal length (m, from the initial geometry), the
-/// mass mb (kg) and the added mass mA (kg, 0 without fluid; MODEL.md §7 of the project's
-/// model, docs/physics.md). Each array holds one double per bar; any may be NULL.
+/// mass mb (kg) and the added mass mA = ca ρ π (d/2)² l (kg, eq. 36; 0 without fluid,
+/// docs/physics.md). Each array holds one double per bar; any may be NULL.
 /// @return TSG_OK; TSG_ERR_ARG if @p model is NULL; TSG_ERR_STATE if it is not finalised.
 TSG_API tsg_status tsg_model_get_bar_properties(const tsg_model *model, double *length,
                                                 double *mass, double *added_mass);

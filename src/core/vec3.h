@@ -48,7 +48,7 @@ static inline void v3_perp(const double *b, double inv_l2, const double *v, doub
   out[1] = v[1] - s * b[1];
   out[2] = v[2] - s * b[2];
 }
-/* (mb I + mA H)⁻¹ v = H v/(mb + mA) + (I − H) v/mb  (MODEL.md §2, H a projector). */
+/* (mb I + mA H)⁻¹ v = H v/(mb + mA) + (I − H) v/mb  (docs/physics.md, H a projector). */
 static inline void v3_bar_mass_solve(const double *b, double inv_l2, double mb, double mA,
                                      const double *v, double *out) {
   double s = v3_dot(b, v) * inv_l2;

@@ -1,5 +1,5 @@
 /* Linearisation of the equations of motion about a state at rest, and modal analysis
- * (MODEL.md §6, beyond the paper). */
+ * (docs/statics.md, beyond the paper). */
 #ifndef TSG_LINEARIZE_H
 #define TSG_LINEARIZE_H
 

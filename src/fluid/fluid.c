@@ -1,4 +1,4 @@
-/* Fluid forces on bars (paper §3; readings in MODEL.md §2).
+/* Fluid forces on bars (paper §3; readings in docs/physics.md).
  *
  * v = ṙ − u(r, t) is the velocity relative to the fluid; vt its part along the bar and
  * vn = H v the normal part. Eq. 33-35:
