@@ -124,6 +124,13 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5-serial)
 foreach(tgt tsgflow_static tsgflow_shared tsgflow)
   target_link_libraries(${tgt} PRIVATE PkgConfig::HDF5)
 endforeach()
+# the fuzzing libraries (fuzz/, added above) compile the same sources: same dependencies
+foreach(tgt tsgflow_fuzzlib tsgflow_replaylib)
+  if(TARGET ${tgt})
+    target_include_directories(${tgt} PRIVATE ${GLPK_INCLUDE})
+    target_link_libraries(${tgt} PUBLIC ${GLPK_LIB} PkgConfig::HDF5)
+  endif()
+endforeach()
 if(TARGET output_test_output) # the test reads results.h5 itself
   target_link_libraries(output_test_output PRIVATE PkgConfig::HDF5)
 endif()
