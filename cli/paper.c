@@ -45,8 +45,7 @@ static const paper_case cases[] = {
 };
 #define NCASES (int)(sizeof cases / sizeof cases[0])
 
-/* The paper's prism (its §6) for one case. */
-static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, size_t n) {
+tsg_prism_def paper_prism_base(void) {
   tsg_prism_def p = tsg_default_prism();
   p.bars = 3;
   p.radius_bottom = p.radius_top = 0.25;
@@ -56,9 +55,15 @@ static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, s
   p.common.bar_diameter = 0.04;
   p.common.stiffness = 2000.0;
   p.common.damping = 0.1;
+  p.common.sim.t_end = 5.0;
+  return p;
+}
+
+/* The paper's prism (its §6) for one case. */
+static tsg_status paper_model(const paper_case *c, tsg_model **out, char *err, size_t n) {
+  tsg_prism_def p = paper_prism_base();
   p.common.water = c->water;
   p.common.flow_velocity[0] = c->flow;
-  p.common.sim.t_end = 5.0;
   p.common.sim.output_dt = 0.01;
   /* the generator's self-stress for λ = 15 N/m: 5√3 N/m top and bottom, 15 N/m vertical */
   double gb, gt, gv;

@@ -51,18 +51,10 @@ static void pp_check(int *passed, int *failed, FILE *f, int ok, const char *fmt,
 /* The paper's prism (as cli/paper.c builds it) under added-mass law @p law. Ideal: no
  * drag, no Taylor friction, no string damping, no fixed nodes, no gravity. */
 static tsg_model *prism(int law, int water, double flow, int landing, int ideal) {
-  tsg_prism_def p = tsg_default_prism();
-  p.bars = 3;
-  p.radius_bottom = p.radius_top = 0.25;
-  p.height = 0.5;
-  p.twist_deg = 150.0;
-  p.common.bar_mass = 0.5;
-  p.common.bar_diameter = 0.04;
-  p.common.stiffness = 2000.0;
-  p.common.damping = ideal ? 0.0 : 0.1;
+  tsg_prism_def p = paper_prism_base();
+  if (ideal) p.common.damping = 0.0;
   p.common.water = water;
   p.common.flow_velocity[0] = flow;
-  p.common.sim.t_end = 5.0;
   double gb, gt, gv;
   if (tsg_prism_equilibrium(3, 0.25, 0.25, 15.0, &gb, &gt, &gv)) return NULL;
   if (landing) {

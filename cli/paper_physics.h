@@ -26,4 +26,8 @@ typedef struct {
 /// headline figures under each law.
 void paper_physics(FILE *f, const paper_physics_in *in, int *passed, int *failed);
 
+/// The paper's 3-bar prism (§6) before the case's settings: radius 0.25 m, height 0.5 m,
+/// twist 150°, bars 0.5 kg of 0.04 m, strings 2000 N/m and 0.1 N·s/m, 5 s (cli/paper.c).
+tsg_prism_def paper_prism_base(void);
+
 #endif
