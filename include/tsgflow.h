@@ -110,6 +110,16 @@ typedef struct {
   double diameter; ///< m, > 0 (used by the fluid forces and buoyancy)
 } tsg_bar_def;
 
+/// A point mass (a payload) at a node (docs/physics.md "Point masses"). At a bar end it
+/// adds to that bar's mass matrix (the bar is then no longer uniform); at a joint of several
+/// bars it is carried by the joint. A node on no bar is not supported yet (refused).
+typedef struct {
+  int node;        ///< 1-based node number
+  double mass;     ///< kg, > 0
+  double diameter; ///< m, >= 0: in a fluid, a sphere of this diameter (buoyancy, pressure
+                   ///< drag, added mass ca ρ V/2) while its centre is wetted; 0 (default): none
+} tsg_mass_def;
+
 /// How a string's rest length is given.
 typedef enum {
   TSG_REST_LENGTH = 0,   ///< rest_value is the rest length l0 in m (> 0)
@@ -199,8 +209,9 @@ typedef struct {
   double wave_period;   ///< s
   double wave_depth_z0; ///< m, z of the still water surface for the wave field
   tsg_added_mass_model added_mass_model; ///< default crossflow (c_coupling is used by paper)
-  int has_surface; ///< reserved for a free surface at z = surface: not implemented yet,
-                   ///< tsg_model_finalize() refuses nonzero. 0 (default): fluid fills space
+  int has_surface; ///< nonzero: a free surface at z = surface (+ the wave elevation η(x, t)
+                   ///< with flow wave), no fluid above it (docs/physics.md). 0 (default):
+                   ///< the fluid fills space
   double surface;  ///< m, still-water level when has_surface
 } tsg_fluid_def;
 
@@ -289,6 +300,8 @@ TSG_API tsg_status tsg_model_add_string(tsg_model *model, const tsg_string_def *
 TSG_API tsg_status tsg_model_add_constraint(tsg_model *model, const tsg_constraint_def *c);
 /// Add a constant external force @p force (N) at 1-based @p node.
 TSG_API tsg_status tsg_model_add_load(tsg_model *model, int node, const double force[3]);
+/// Add a point mass (payload) at a node.
+TSG_API tsg_status tsg_model_add_mass(tsg_model *model, const tsg_mass_def *mass);
 /// Set the initial velocity (m/s) of 1-based @p node (default zero).
 TSG_API tsg_status tsg_model_set_initial_velocity(tsg_model *model, int node, const double v[3]);
 /// Set gravity (m/s², default zero).
@@ -319,7 +332,8 @@ typedef enum {
   TSG_ITEM_GRAVITY,
   TSG_ITEM_GROUND,
   TSG_ITEM_FLUID,
-  TSG_ITEM_SIMULATION
+  TSG_ITEM_SIMULATION,
+  TSG_ITEM_MASS ///< a point mass (tsg_model_add_mass)
 } tsg_item_kind;
 
 /// Where the last validation error is: item kind, its 0-based index in the order of

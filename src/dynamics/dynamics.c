@@ -40,6 +40,7 @@
 #include <string.h>
 
 #include "core/vec3.h"
+#include "dynamics/bar_mass.h"
 #include "dynamics/sparse_ldl.h"
 #include "fluid/fluid.h"
 
@@ -65,6 +66,10 @@ struct tsgi_dyn {
   int nb, nc, nr, np;
   double *inv_mb, *inv_mt, *mb12, *mA12;          /* per bar: 1/mb, 1/(mb + mA), mb/12, mA/12 */
   double *b, *bd, *inv_l2, *omega;                /* geometry of the evaluation, per bar */
+  int general;      /* per-bar mass matrices (bar_mass.h): point masses or a free surface */
+  tsgi_bar_mass *M; /* general: each bar's mass at this evaluation */
+  double *minv;     /* general: 1/a and g along the bar, the normal inverse p, q, s (5 per bar) */
+  tsgi_wet *wet;    /* general: each bar's wetted segment */
   double *f, *tau, *fR, *Fr, *Fb, *acc, *fc, *tc; /* stage outputs */
   tsgi_power power;
   double rcond;
@@ -116,6 +121,9 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
                     d->dn.phi, d->dn.x,  d->dn.Rs, d->dn.Cs,  d->dn.Pi, d->dn.work};
   for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++)
     free(bufs[k]);
+  free(d->M);
+  free(d->minv);
+  free(d->wet);
   free(d->bar_row_start);
   free(d->bar_rows);
   free(d->dn.ipiv);
@@ -358,6 +366,14 @@ static tsg_status alloc_bars(tsgi_dyn *d) {
     d->mb12[i] = d->m->mb[i] / 12.0;
     d->mA12[i] = d->m->mA[i] / 12.0;
   }
+  d->general = d->m->general_mass;
+  if (!d->general) return TSG_OK;
+  d->M = calloc(nb, sizeof *d->M);
+  d->minv = calloc(5 * nb, sizeof(double));
+  d->wet = calloc(nb, sizeof *d->wet);
+  if (!d->M || !d->minv || !d->wet) return TSG_ERR_NOMEM;
+  for (int i = 0; i < d->nb; i++)
+    d->wet[i] = (tsgi_wet){1.0, 0.0, 1.0 / 12.0};
   return TSG_OK;
 }
 
@@ -431,6 +447,59 @@ static void bar_G_blocks(const tsgi_dyn *d, int i, double G[72]) {
     G[36 + k] = -G[k];
 }
 
+/* ---- general bars (bar_mass.h): point masses, partial wetting ---------------------- */
+
+/* Bar i's mass at this evaluation and its inverse: the rigid mass with the point masses
+ * (and the added mass of their spheres while wetted), plus the wetted added mass. */
+static void bar_mass_update(tsgi_dyn *d, int i, const double sphere_mA[2]) {
+  const tsg_model *m = d->m;
+  const tsgi_wet *w = d->wet + i;
+  tsgi_bar_mass *M = d->M + i;
+  *M = tsgi_bar_mass_rigid(m->mb[i], m->end_mass[2 * i] + sphere_mA[0],
+                           m->end_mass[2 * i + 1] + sphere_mA[1]);
+  tsgi_bar_mass_add_fluid(M, m->mA[i] * w->phi, w->sc, w->s2);
+  double *mi = d->minv + 5 * i, det = M->nr.a * M->nr.c - M->nr.g * M->nr.g;
+  mi[0] = 1.0 / M->ax.a;
+  mi[1] = M->ax.g;
+  mi[2] = M->nr.c / det;
+  mi[3] = -M->nr.g / det;
+  mi[4] = M->nr.a / det;
+}
+
+/* Node accelerations of a general bar from the force Fr on its centre, the normal
+ * generalised force Qn on b and b̈'s part along b, bdd_ax b (−‖ḃ‖²/l² b, or 0 for
+ * constraint forces): along b, a r̈ + g b̈ = Fr; normal to it, the 2×2 inverse. */
+static void bar_accel_general(const tsgi_dyn *d, int i, const double *Fr, const double *Qn,
+                              double bdd_ax, double *acc6) {
+  const double *b = d->b + 3 * i, *mi = d->minv + 5 * i;
+  const double sr = v3_dot(b, Fr) * d->inv_l2[i], rax = (sr - mi[1] * bdd_ax) * mi[0];
+  for (int k = 0; k < 3; k++) {
+    double frn = Fr[k] - sr * b[k];
+    double rdd = rax * b[k] + mi[2] * frn + mi[3] * Qn[k];
+    double bdd = bdd_ax * b[k] + mi[3] * frn + mi[4] * Qn[k];
+    acc6[k] = rdd - 0.5 * bdd;
+    acc6[3 + k] = rdd + 0.5 * bdd;
+  }
+}
+
+/* G blocks of a general bar (layout of bar_G_blocks): with c = 1/a along the bar and the
+ * normal inverse [[p, q], [q, s]], G11 = c bb + (p − q + s/4) h, G12 = G21 = c bb +
+ * (p − s/4) h, G22 = c bb + (p + q + s/4) h. */
+static void bar_G_blocks_general(const tsgi_dyn *d, int i, double G[72]) {
+  const double *b = d->b + 3 * i, *mi = d->minv + 5 * i, il2 = d->inv_l2[i], c = mi[0];
+  const double g11 = mi[2] - mi[3] + 0.25 * mi[4], g12 = mi[2] - 0.25 * mi[4];
+  const double g22 = mi[2] + mi[3] + 0.25 * mi[4];
+  for (int r = 0; r < 3; r++)
+    for (int k = r; k < 3; k++) {
+      double bb = b[r] * b[k] * il2, h = (r == k) - bb;
+      G[3 * r + k] = G[3 * k + r] = c * bb + g11 * h;
+      G[9 + 3 * r + k] = G[9 + 3 * k + r] = G[18 + 3 * r + k] = G[18 + 3 * k + r] = c * bb + g12 * h;
+      G[27 + 3 * r + k] = G[27 + 3 * k + r] = c * bb + g22 * h;
+    }
+  for (int k = 0; k < 36; k++)
+    G[36 + k] = -G[k];
+}
+
 /* Accelerations G f6 of bar i from the constraint nodal forces f6, added to acc6. */
 static void bar_accel_add_constraint(const tsgi_dyn *d, int i, const double *f6, double *acc6) {
   const double *b = d->b + 3 * i;
@@ -439,7 +508,10 @@ static void bar_accel_add_constraint(const tsgi_dyn *d, int i, const double *f6,
   v3_sub(f6 + 3, f6, df);
   v3_perp(b, d->inv_l2[i], df, Fb);
   v3_scale(Fb, 0.5, Fb);
-  bar_accel(d, i, Fr, Fb, add);
+  if (d->general)
+    bar_accel_general(d, i, Fr, Fb, 0.0, add);
+  else
+    bar_accel(d, i, Fr, Fb, add);
   for (int k = 0; k < 6; k++)
     acc6[k] += add[k];
 }
@@ -475,12 +547,28 @@ static void stage_fluid(tsgi_dyn *d, double t, const double *n, const double *nd
       rd[k] = 0.5 * (nd[6 * i + k] + nd[6 * i + 3 + k]);
     }
     tsgi_fluid_bar_in in = {d->b + 3 * i, d->bd + 3 * i, r,         rd,      om,
-                            d->inv_l2[i], m->L[i],       m->dia[i], m->mA[i]};
+                            d->inv_l2[i], m->L[i],       m->dia[i], m->mA[i], NULL};
+    if (d->general && m->fluid.has_surface) {
+      tsgi_fluid_wet(&m->fluid, m->gravity, t, r, d->b + 3 * i, d->wet + i);
+      in.wet = d->wet + i;
+    }
     tsgi_fluid_bar_ex(&m->fluid, m->gravity, t, &in, fR, tf, &d->power.fluid_dissipation);
     d->power.fluid += v3_dot(fR, rd) + v3_dot(tf, om);
     v3_add(d->tau + 3 * i, tf, d->tau + 3 * i);
   }
   tsgi_fluid_strings(m, t, n, nd, d->f, &d->power); /* strings with a diameter (H4) */
+  if (d->general) tsgi_fluid_spheres(m, t, n, nd, d->f, &d->power);
+}
+
+/* General bars: each bar's mass at this evaluation (the wetted segments are known). */
+static void stage_mass(tsgi_dyn *d, double t, const double *n) {
+  const tsg_model *m = d->m;
+  for (int i = 0; i < d->nb; i++) {
+    double smA[2];
+    for (int e = 0; e < 2; e++)
+      smA[e] = tsgi_fluid_sphere_added_mass(m, t, 2 * i + e, n + 6 * i + 3 * e);
+    bar_mass_update(d, i, smA);
+  }
 }
 
 /* External torques on the bars: joint friction (eq. 49-50). */
@@ -501,8 +589,13 @@ static void stage_bar_rhs(tsgi_dyn *d) {
     v3_sub(f2, f1, df);
     v3_perp(b, il2, df, Fb);
     v3_scale(Fb, 0.5, Fb);
-    v3_axpy(-d->mb12[i] * v3_dot(bd, bd) * il2, b, Fb);
     v3_cross(b, d->tau + 3 * i, bxt);
+    if (d->general) {
+      v3_axpy(-il2, bxt, Fb);
+      bar_accel_general(d, i, Fr, Fb, -v3_dot(bd, bd) * il2, d->acc + 6 * i);
+      continue;
+    }
+    v3_axpy(-d->mb12[i] * v3_dot(bd, bd) * il2, b, Fb);
     v3_axpy(-il2, bxt, Fb); /* eq. 37 */
     bar_accel(d, i, Fr, Fb, d->acc + 6 * i);
   }
@@ -548,11 +641,67 @@ static void dense_constraint_columns(tsgi_dyn *d, int i, const double Dl[9]) {
   }
 }
 
+/* A general bar's nodal mass Mn and M G (its D: n̈ = n̈_free + G Pᵀ tc), 6×6 row-major. */
+static void dense_general_blocks(const tsgi_dyn *d, int i, double Mn[36], double MG[36]) {
+  const double *b = d->b + 3 * i, il2 = d->inv_l2[i];
+  double G[72];
+  for (int c = 0; c < 6; c++) {
+    double e[6] = {0, 0, 0, 0, 0, 0}, f[6];
+    e[c] = 1.0;
+    tsgi_bar_mass_mul_nodal(d->M + i, b, il2, e, e + 3, f, f + 3);
+    for (int r = 0; r < 6; r++)
+      Mn[6 * r + c] = f[r];
+  }
+  bar_G_blocks_general(d, i, G);
+  for (int r = 0; r < 6; r++)
+    for (int c = 0; c < 6; c++) {
+      double sum = 0;
+      for (int j = 0; j < 6; j++)
+        sum += Mn[6 * r + j] * G[9 * (2 * (j / 3) + c / 3) + 3 * (j % 3) + c % 3];
+      MG[6 * r + c] = sum;
+    }
+}
+
+/* A general bar's columns of A and its rows of φ (dense_mass_columns and
+ * dense_constraint_columns with the bar's own Mn and M G). */
+static void dense_assemble_general(tsgi_dyn *d, int i) {
+  const tsg_model *m = d->m;
+  const size_t nc = (size_t)d->nc;
+  double Mn[36], MG[36];
+  dense_general_blocks(d, i, Mn, MG);
+  for (int r = 0; r < 6; r++) {
+    double sum = 0;
+    for (int c = 0; c < 6; c++)
+      sum += Mn[6 * r + c] * d->acc[6 * i + c];
+    d->dn.phi[6 * i + r] = sum;
+  }
+  for (int lc = 0; lc < 6; lc++) {
+    int q = m->coord_class[6 * i + lc];
+    if (q < 0) continue;
+    for (int r = 0; r < 6; r++)
+      d->dn.A[(size_t)q * nc + (size_t)(6 * i + r)] += m->class_w[q] * Mn[6 * r + lc];
+  }
+  for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
+    const tsg_prow *row = &m->prow[d->bar_rows[p]];
+    for (int side = 0; side < 2; side++) {
+      int lc = local_coord(side == 0 ? row->plus : row->minus, i);
+      if (lc < 0) continue;
+      for (int r = 0; r < 6; r++)
+        d->dn.A[(size_t)(d->nr + d->bar_rows[p]) * nc + (size_t)(6 * i + r)] -=
+            (side == 0 ? 1.0 : -1.0) * MG[6 * r + lc];
+    }
+  }
+}
+
 /* Fill the paper's A = [M P⊥, −D Pᵀ] (column-major) and φ = M n̈_free. */
 static void dense_assemble(tsgi_dyn *d) {
   const tsg_model *m = d->m;
   memset(d->dn.A, 0, sizeof(double) * (size_t)d->nc * (size_t)d->nc);
   for (int i = 0; i < d->nb; i++) {
+    if (d->general) {
+      dense_assemble_general(d, i);
+      continue;
+    }
     const double *b = d->b + 3 * i, il2 = d->inv_l2[i], mb = m->mb[i], mA = m->mA[i];
     double mi[9], Dl[9];
     for (int r = 0; r < 3; r++)
@@ -640,7 +789,10 @@ static void schur_assemble(tsgi_dyn *d) {
   double *Sx = tsgi_ldl_values(w->ldl);
   for (int i = 0; i < d->nb; i++) {
     double G[72];
-    bar_G_blocks(d, i, G);
+    if (d->general)
+      bar_G_blocks_general(d, i, G);
+    else
+      bar_G_blocks(d, i, G);
     int t = w->term_start[i];
     for (; t < w->term_split[i]; t++)
       Sx[w->term_slot[t]] = G[w->term_code[t]];
@@ -671,11 +823,37 @@ static tsg_status solve_sparse(tsgi_dyn *d, double *ndd, double *qdd) {
   return TSG_OK;
 }
 
+/* Power −[ṙ; ḃ]ᵀ M_f [r̈; b̈] of a general bar's added masses M_f (the bar's and its
+ * spheres'): its mass now less its rigid mass. */
+static double general_added_mass_power(const tsgi_dyn *d, int i, const double *nd) {
+  const tsg_model *m = d->m;
+  const double *acc = d->acc + 6 * i, *v = nd + 6 * i;
+  tsgi_bar_mass Mf = d->M[i];
+  const tsgi_bar_mass R = tsgi_bar_mass_rigid(m->mb[i], m->end_mass[2 * i], m->end_mass[2 * i + 1]);
+  Mf.ax.a -= R.ax.a, Mf.ax.g -= R.ax.g, Mf.ax.c -= R.ax.c;
+  Mf.nr.a -= R.nr.a, Mf.nr.g -= R.nr.g, Mf.nr.c -= R.nr.c;
+  double rd[3], bd[3], rdd[3], bdd[3], Fr[3], Fb[3];
+  for (int k = 0; k < 3; k++) {
+    rd[k] = 0.5 * (v[k] + v[3 + k]);
+    bd[k] = v[3 + k] - v[k];
+    rdd[k] = 0.5 * (acc[k] + acc[3 + k]);
+    bdd[k] = acc[3 + k] - acc[k];
+  }
+  tsgi_bar_mass_mul(&Mf, d->b + 3 * i, d->inv_l2[i], rdd, bdd, Fr, Fb);
+  return -(v3_dot(Fr, rd) + v3_dot(Fb, bd));
+}
+
 /* Power of the added-mass forces, known once the accelerations are. */
 static void stage_added_mass_power(tsgi_dyn *d, const double *nd) {
   const tsg_model *m = d->m;
   const double *acc = d->acc;
   double p = 0;
+  if (d->general) {
+    for (int i = 0; i < d->nb; i++)
+      p += general_added_mass_power(d, i, nd);
+    d->power.fluid += p;
+    return;
+  }
   for (int i = 0; i < d->nb; i++) {
     if (m->mA[i] == 0) continue;
     const double *b = d->b + 3 * i, *bd = d->bd + 3 * i, il2 = d->inv_l2[i];
@@ -711,6 +889,7 @@ tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *n
   stage_geometry(d, n, nd);
   stage_string_forces(d, n, nd);
   if (fluid) stage_fluid(d, t, n, nd);
+  if (d->general) stage_mass(d, t, n);
   stage_external_torques(d);
   stage_bar_rhs(d);
   tsg_status st = stage_solve(d, ndd, qdd);

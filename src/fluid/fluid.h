@@ -11,6 +11,20 @@
 void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double x[3], double t,
                          double u[3], double dudt[3]);
 
+/// A bar's wetted segment below a free surface: the fraction phi of its length, and the
+/// mean sc of s and s2 of s² over it (x(s) = r + s b, s in [−½, ½]; 1, 0, 1/12 when the
+/// whole bar is wetted, phi = 0 when it is dry).
+typedef struct {
+  double phi, sc, s2;
+} tsgi_wet;
+
+/// z of the free surface above (x, y) at time t: surface + the wave elevation η.
+double tsgi_fluid_surface_z(const tsg_fluid_def *f, const double g[3], const double x[3], double t);
+
+/// The wetted segment of the bar of centre r and vector b (a single crossing assumed).
+void tsgi_fluid_wet(const tsg_fluid_def *f, const double g[3], double t, const double *r,
+                    const double *b, tsgi_wet *w);
+
 /// Per-bar inputs of the fluid model.
 typedef struct {
   const double *b, *bd; ///< bar vector and its rate
@@ -20,6 +34,7 @@ typedef struct {
   double L;             ///< nominal length (m)
   double d;             ///< diameter (m)
   double mA;            ///< added mass (kg)
+  const tsgi_wet *wet;  ///< wetted segment (NULL: computed here when there is a surface)
 } tsgi_fluid_bar_in;
 
 /// fR (N) and τR (N·m) of one bar at time t (eq. 33-35), buoyancy and wave inertia
@@ -40,5 +55,13 @@ double tsgi_fluid_kinetic_energy(const tsg_model *m, double t, const double *n, 
 /// power to pw->fluid and pw->fluid_dissipation (pw may be NULL).
 void tsgi_fluid_strings(const tsg_model *m, double t, const double *n, const double *nd, double *f,
                         tsgi_power *pw);
+
+/// Buoyancy, pressure drag and wave inertia of the spheres of point masses (tsg_mass_def
+/// diameter) added to the nodal forces f, their power to pw (may be NULL).
+void tsgi_fluid_spheres(const tsg_model *m, double t, const double *n, const double *nd, double *f,
+                        tsgi_power *pw);
+
+/// Added mass (kg) of the sphere at bar-end node e at position x: ca ρ V/2 while wetted.
+double tsgi_fluid_sphere_added_mass(const tsg_model *m, double t, int e, const double *x);
 
 #endif

@@ -573,7 +573,7 @@ static int need_list(loader *L, const ynode *v, const char *what) {
 static const char *const top_names[] = {
     "format",      "name",   "description",    "nodes",  "bars",  "strings",
     "constraints", "loads",  "gravity",        "ground", "fluid", "initial_velocities",
-    "simulation",  "output", "string_diameter"};
+    "simulation",  "output", "string_diameter", "masses"};
 enum {
   T_FORMAT,
   T_NAME,
@@ -590,6 +590,7 @@ enum {
   T_SIMULATION,
   T_OUTPUT,
   T_STRING_DIAMETER,
+  T_MASSES,
   T_COUNT
 };
 
@@ -784,6 +785,29 @@ static int load_loads(loader *L, const ynode *v) {
   return 0;
 }
 
+static const char *const mass_names[] = {"node", "mass", "diameter"};
+
+static int load_masses(loader *L, const ynode *v) {
+  L->item = "masses", L->index = 0;
+  if (need_list(L, v, "masses {node: i, mass: kg, diameter: m}")) return 1;
+  L->item = "mass";
+  int i = 0;
+  for (const ynode *e = v->u.first; e; e = e->next, i++) {
+    const ynode *f[3];
+    tsg_mass_def pm = {0, 0.0, 0.0};
+    L->index = i + 1;
+    if (need_map(L, e, NULL, "{node: i, mass: kg, diameter: m}") ||
+        map_keys(L, e, NULL, mass_names, 3, f, NULL) || require(L, e, f[0], "node") ||
+        require(L, e, f[1], "mass") || get_node_ref(L, f[0], "node", &pm.node) ||
+        get_num(L, f[1], "mass", &pm.mass) ||
+        (f[2] && get_num(L, f[2], "diameter", &pm.diameter)))
+      return 1;
+    tsg_status st = tsg_model_add_mass(L->m, &pm);
+    if (st) return builder_fail(L, st, e);
+  }
+  return 0;
+}
+
 static const char *const vel_names[] = {"node", "velocity"};
 
 /* Either one [vx, vy, vz] per node, or {node: i, velocity: [vx, vy, vz]} entries. */
@@ -936,7 +960,9 @@ static int load_fluid(loader *L, const ynode *v) {
         (w[1] && get_num(L, w[1], "wave: period", &d.wave_period)) ||
         (w[2] && get_num(L, w[2], "wave: surface", &d.wave_depth_z0)))
       return 1;
+    if (d.has_surface && !w[2]) d.wave_depth_z0 = d.surface; /* one still-water level */
   }
+  if (d.has_surface && !f[F_BUOYANCY]) d.buoyancy = 1; /* a free surface floats what it wets */
   tsg_status st = tsg_model_set_fluid(L->m, &d);
   return st ? builder_fail(L, st, v) : 0;
 }
@@ -1083,6 +1109,7 @@ static int load_root(loader *L) {
       (f[T_STRINGS] && load_strings(L, f[T_STRINGS])) ||
       (f[T_CONSTRAINTS] && load_constraints(L, f[T_CONSTRAINTS])) ||
       (f[T_LOADS] && load_loads(L, f[T_LOADS])) ||
+      (f[T_MASSES] && load_masses(L, f[T_MASSES])) ||
       (f[T_VELOCITIES] && load_velocities(L, f[T_VELOCITIES])) ||
       (f[T_GROUND] && load_ground(L, f[T_GROUND])) || (f[T_FLUID] && load_fluid(L, f[T_FLUID])) ||
       (f[T_SIMULATION] && load_simulation(L, f[T_SIMULATION])) ||
@@ -1163,6 +1190,10 @@ static const ynode *error_site(const loader *L) {
       field = "fix";
     v = field[0] ? map_get(item, field) : NULL;
     return v ? v : item;
+  case TSG_ITEM_MASS:
+    item = seq_nth(map_get(r, "masses"), index);
+    v = item && field[0] ? map_get(item, field) : NULL;
+    return v ? v : item ? item : map_get(r, "masses");
   case TSG_ITEM_VELOCITY:
     return velocity_entry(map_get(r, "initial_velocities"), index);
   case TSG_ITEM_GRAVITY:

@@ -200,6 +200,13 @@ tsg_status tsgi_model_write_yaml_c(const tsg_model *m, const tsgi_yaml_meta *met
     put_vec3(f, m->load_force + 3 * i);
     fputs("}\n", f);
   }
+  if (m->n_masses) fputs("masses:\n", f);
+  for (int i = 0; i < m->n_masses; i++) {
+    char ms[40], ds[40];
+    fprintf(f, "  - {node: %d, mass: %s", m->masses[i].node, num(ms, m->masses[i].mass));
+    if (m->masses[i].diameter > 0) fprintf(f, ", diameter: %s", num(ds, m->masses[i].diameter));
+    fputs("}\n", f);
+  }
   int moving = 0;
   for (int i = 0; i < 3 * m->n_nodes && !moving; i++)
     moving = m->node_vel[i] != 0.0;

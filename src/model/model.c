@@ -123,6 +123,8 @@ static void free_derived(tsg_model *m) {
   free(m->mb);
   free(m->dia);
   free(m->mA);
+  free(m->end_mass);
+  free(m->end_sphere);
   free(m->end_file_node);
   free(m->fnode_start);
   free(m->fnode_ends);
@@ -141,7 +143,7 @@ static void free_derived(tsg_model *m) {
   free(m->fric);
   free(m->n0);
   free(m->v0);
-  m->L = m->mb = m->dia = m->mA = NULL;
+  m->L = m->mb = m->dia = m->mA = m->end_mass = m->end_sphere = NULL;
   m->end_file_node = m->fnode_start = m->fnode_ends = m->s_node = NULL;
   m->s_k = m->s_mu = m->s_l0 = m->s_strain_limit = m->w = NULL;
   m->prow = NULL;
@@ -161,6 +163,7 @@ void tsg_model_destroy(tsg_model **model) {
   free(m->strings);
   free(m->cons);
   free(m->load_node);
+  free(m->masses);
   free(m->load_force);
   free(m->output); /* output options: one block (src/output/) */
   free(m);
@@ -239,6 +242,14 @@ tsg_status tsg_model_add_load(tsg_model *m, int node, const double force[3]) {
   m->load_node[m->n_loads] = node;
   memcpy(m->load_force + 3 * m->n_loads, force, 3 * sizeof(double));
   m->n_loads++;
+  return TSG_OK;
+}
+
+tsg_status tsg_model_add_mass(tsg_model *m, const tsg_mass_def *pm) {
+  CHECK_OPEN(m);
+  if (!pm) return TSG_ERR_ARG;
+  if (grow((void **)&m->masses, &m->cap_masses, m->n_masses, sizeof *pm)) return TSG_ERR_NOMEM;
+  m->masses[m->n_masses++] = *pm;
   return TSG_OK;
 }
 
@@ -329,6 +340,30 @@ static tsg_status check_node_ref(tsg_model *m, tsg_item_kind kind, int idx, cons
     return tsgi_model_fail(m, kind, idx, "nodes",
                            "%s %d refers to node %d, but the model has %d nodes (numbered from 1)",
                            what, idx + 1, node, m->n_nodes);
+  return TSG_OK;
+}
+
+/* Point masses (issue #10 §5): each on a node that is on a bar (on[node] set). */
+static tsg_status check_masses(tsg_model *m, const char *on) {
+  for (int i = 0; i < m->n_masses; i++) {
+    const tsg_mass_def *pm = &m->masses[i];
+    if (pm->node < 1 || pm->node > m->n_nodes)
+      return tsgi_model_fail(m, TSG_ITEM_MASS, i, "node",
+                             "mass %d is at node %d, but the model has %d nodes (numbered from 1)",
+                             i + 1, pm->node, m->n_nodes);
+    if (!isfinite(pm->mass) || pm->mass <= 0)
+      return tsgi_model_fail(m, TSG_ITEM_MASS, i, "mass",
+                             "mass %d: mass must be a positive number of kg, got %g", i + 1,
+                             pm->mass);
+    if (!isfinite(pm->diameter) || pm->diameter < 0)
+      return tsgi_model_fail(m, TSG_ITEM_MASS, i, "diameter",
+                             "mass %d: diameter must be >= 0 m, got %g", i + 1, pm->diameter);
+    if (!on[pm->node])
+      return tsgi_model_fail(m, TSG_ITEM_MASS, i, "node",
+                             "mass %d: node %d is on no bar; a payload held by strings only (a "
+                             "particle) is not supported in this version: put it at a bar end",
+                             i + 1, pm->node);
+  }
   return TSG_OK;
 }
 
@@ -435,13 +470,15 @@ static tsg_status validate_items(tsg_model *m) {
     if (!on) return TSG_ERR_NOMEM;
     for (int i = 0; i < m->n_bars; i++)
       on[m->bars[i].nodes[0]] = on[m->bars[i].nodes[1]] = 1;
+    st = check_masses(m, on);
     int bad = 0;
-    for (int i = 1; i <= m->n_nodes; i++)
+    for (int i = 1; i <= m->n_nodes && !st; i++)
       if (!on[i]) {
         bad = i;
         break;
       }
     free(on);
+    if (st) return st;
     if (bad)
       return tsgi_model_fail(m, TSG_ITEM_NODE, bad - 1, "",
                              "node %d is on no bar (every node must be the end of a bar)", bad);
@@ -586,11 +623,13 @@ static tsg_status validate_items(tsg_model *m) {
                              "fluid: added_mass_model must be crossflow, kirchhoff, morison or "
                              "paper, got %d",
                              (int)f->added_mass_model);
-    if (f->has_surface)
+    if (f->has_surface && !isfinite(f->surface))
+      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface", "fluid: surface is not finite");
+    if (f->has_surface && f->flow == TSG_FLOW_WAVE && f->wave_depth_z0 != f->surface)
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface",
-                             "fluid: surface (partial immersion, issue #10 §2) is not "
-                             "implemented in this version; leave it out (the fluid fills "
-                             "space)");
+                             "fluid: wave: surface (%g m) differs from fluid: surface (%g m); both "
+                             "are the still-water level: give it once",
+                             f->wave_depth_z0, f->surface);
     if (f->flow == TSG_FLOW_SHEAR &&
         !(f->shear_height > 0 && isfinite(f->shear_height) && isfinite(f->shear_z0)))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "shear",
@@ -619,6 +658,19 @@ static int uf_find(int *parent, int x) {
   return x;
 }
 
+/* Each point mass goes to the first bar-end node of its file node (the bar ends of a
+ * joint move together, so where it sits among them does not matter). */
+static void place_masses(tsg_model *m) {
+  for (int i = 0; i < m->n_masses; i++) {
+    const tsg_mass_def *pm = &m->masses[i];
+    int e = m->fnode_ends[m->fnode_start[pm->node - 1]];
+    m->end_mass[e] += pm->mass;
+    double d = m->end_sphere[e]; /* several spheres at one node: one of their volume */
+    m->end_sphere[e] = cbrt(d * d * d + pm->diameter * pm->diameter * pm->diameter);
+  }
+  m->general_mass = m->n_masses > 0 || (m->fluid.enabled && m->fluid.has_surface);
+}
+
 /* Build bar-end nodes, strings, P rows, coordinate classes. */
 static tsg_status build_derived(tsg_model *m) {
   const int nb = m->n_bars, nn = 2 * nb, nc = 6 * nb, NF = m->n_nodes;
@@ -628,13 +680,15 @@ static tsg_status build_derived(tsg_model *m) {
   m->mb = malloc(sizeof(double) * (size_t)nb);
   m->dia = malloc(sizeof(double) * (size_t)nb);
   m->mA = calloc((size_t)nb, sizeof(double));
+  m->end_mass = calloc((size_t)nn + 1, sizeof(double));
+  m->end_sphere = calloc((size_t)nn + 1, sizeof(double));
   m->end_file_node = malloc(sizeof(int) * (size_t)nn);
   m->fnode_start = calloc((size_t)NF + 1, sizeof(int));
   m->fnode_ends = malloc(sizeof(int) * (size_t)nn);
   m->n0 = malloc(sizeof(double) * (size_t)nc);
   m->v0 = malloc(sizeof(double) * (size_t)nc);
   m->w = calloc((size_t)nc, sizeof(double));
-  if (!m->L || !m->mb || !m->dia || !m->mA || !m->end_file_node || !m->fnode_start ||
+  if (!m->L || !m->mb || !m->dia || !m->mA || !m->end_mass || !m->end_sphere || !m->end_file_node || !m->fnode_start ||
       !m->fnode_ends || !m->n0 || !m->v0 || !m->w)
     return TSG_ERR_NOMEM;
   for (int i = 0; i < nb; i++) {
@@ -665,6 +719,7 @@ static tsg_status build_derived(tsg_model *m) {
     }
     free(fill);
   }
+  place_masses(m);
   /* initial velocities must not stretch bars */
   for (int i = 0; i < nb; i++) {
     double bv[3], bb[3], dot = 0;
@@ -709,7 +764,7 @@ static tsg_status build_derived(tsg_model *m) {
   for (int i = 0; i < nb; i++)
     for (int e = 0; e < 2; e++)
       for (int k = 0; k < 3; k++)
-        m->w[6 * i + 3 * e + k] += 0.5 * m->mb[i] * m->gravity[k];
+        m->w[6 * i + 3 * e + k] += (0.5 * m->mb[i] + m->end_mass[2 * i + e]) * m->gravity[k];
   for (int l = 0; l < m->n_loads; l++) {
     int f = m->load_node[l] - 1, s0 = m->fnode_start[f], s1 = m->fnode_start[f + 1];
     for (int p = s0; p < s1; p++)

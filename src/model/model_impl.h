@@ -48,6 +48,8 @@ struct tsg_model {
   int n_loads, cap_loads;
   int *load_node;
   double *load_force;
+  int n_masses, cap_masses;
+  tsg_mass_def *masses;
   double gravity[3];
   tsg_ground_def ground;
   tsg_fluid_def fluid;
@@ -69,6 +71,9 @@ struct tsg_model {
   double *mb;         /* bar masses */
   double *dia;        /* bar diameters */
   double *mA;         /* added masses (0 without fluid) */
+  double *end_mass;   /* 2 nb: point mass at each bar-end node (kg, 0: none) */
+  double *end_sphere; /* 2 nb: diameter of its sphere in a fluid (m, 0: none) */
+  int general_mass;   /* some bar is not uniform or not wholly wetted (bar_mass.h) */
   int *end_file_node; /* 2 nb: file node (0-based) of each bar-end node */
   int *fnode_start;   /* n_nodes+1: CSR of bar-end nodes per file node */
   int *fnode_ends;    /* 2 nb */

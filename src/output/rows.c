@@ -156,7 +156,7 @@ static void bar_fluid(const tsgo_rows *r, tsg_sim *sim, int i, double fR[3]) {
   double inv_l2 = 1.0 / v3_dot(b, b);
   v3_cross(b, bd, om);
   v3_scale(om, inv_l2, om);
-  tsgi_fluid_bar_in in = {b, bd, c, cd, om, inv_l2, m->L[i], m->dia[i], m->mA[i]};
+  tsgi_fluid_bar_in in = {b, bd, c, cd, om, inv_l2, m->L[i], m->dia[i], m->mA[i], NULL};
   tsgi_fluid_bar(&m->fluid, m->gravity, tsg_sim_time(sim), &in, fR, tau);
 }
 

@@ -210,7 +210,7 @@ void tsgs_fluid_nodal(const tsg_model *m, int i, const double *n6, double *f6) {
   v3_add(n1, n2, r);
   v3_scale(r, 0.5, r);
   double il2 = 1.0 / v3_dot(b, b);
-  tsgi_fluid_bar_in in = {b, z3, r, z3, z3, il2, m->L[i], m->dia[i], m->mA[i]};
+  tsgi_fluid_bar_in in = {b, z3, r, z3, z3, il2, m->L[i], m->dia[i], m->mA[i], NULL};
   tsgi_fluid_bar(&m->fluid, m->gravity, 0.0, &in, fR, tR);
   v3_cross(tR, b, t); /* a torque τ⊥ is the couple ±(τ × b)/l² at the ends */
   for (int k = 0; k < 3; k++) {

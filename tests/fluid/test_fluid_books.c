@@ -124,11 +124,12 @@ static void test_string_drag(void) {
   /* 1e-7: the bars' Taylor friction √(ρ µ d ‖vn‖) sees the rounding of vn = H v (~1e-16
      m/s) as ~1e-8 N */
   CHECK_REL(got, F, 1e-7);
-  /* a free surface is refused until partial immersion exists (issue #10 §2) */
+  /* a wave whose still level is not the free surface's is refused, naming the field */
   tsg_model *m = NULL;
   tsg_model_create(&m);
   tsg_fluid_def f = tsg_default_fluid();
   f.enabled = 1, f.has_surface = 1, f.surface = 0;
+  f.flow = TSG_FLOW_WAVE, f.wave_height = 0.1, f.wave_period = 2, f.wave_depth_z0 = 1;
   tsg_model_set_fluid(m, &f);
   double x1[3] = {0, 0, 0}, x2[3] = {1, 0, 0};
   tsg_model_add_node(m, x1, NULL);
