@@ -76,4 +76,11 @@ static inline void tsgi_bar_mass_mul_nodal(const tsgi_bar_mass *M, const double 
   }
 }
 
+typedef struct tsg_model tsg_model;
+
+/// Bar i's mass at the bar-end positions n (6 nb) and time t: rigid with its point masses;
+/// with_fluid adds the added masses (the bar's wetted segment, wetted spheres).
+tsgi_bar_mass tsgi_model_bar_mass(const tsg_model *m, int i, const double *n, double t,
+                                  int with_fluid);
+
 #endif

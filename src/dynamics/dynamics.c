@@ -64,8 +64,8 @@ struct tsgi_dyn {
   const double *l0; /* string rest lengths (the model's, or an actuated copy) */
   tsg_solver solver;
   int nb, nc, nr, np;
-  double *inv_mb, *inv_mt, *mb12, *mA12;          /* per bar: 1/mb, 1/(mb + mA), mb/12, mA/12 */
-  double *b, *bd, *inv_l2, *omega;                /* geometry of the evaluation, per bar */
+  double *inv_mb, *inv_mt, *mb12, *mA12; /* per bar: 1/mb, 1/(mb + mA), mb/12, mA/12 */
+  double *b, *bd, *inv_l2, *omega;       /* geometry of the evaluation, per bar */
   int general;      /* per-bar mass matrices (bar_mass.h): point masses or a free surface */
   tsgi_bar_mass *M; /* general: each bar's mass at this evaluation */
   double *minv;     /* general: 1/a and g along the bar, the normal inverse p, q, s (5 per bar) */
@@ -493,7 +493,8 @@ static void bar_G_blocks_general(const tsgi_dyn *d, int i, double G[72]) {
     for (int k = r; k < 3; k++) {
       double bb = b[r] * b[k] * il2, h = (r == k) - bb;
       G[3 * r + k] = G[3 * k + r] = c * bb + g11 * h;
-      G[9 + 3 * r + k] = G[9 + 3 * k + r] = G[18 + 3 * r + k] = G[18 + 3 * k + r] = c * bb + g12 * h;
+      G[9 + 3 * r + k] = G[9 + 3 * k + r] = G[18 + 3 * r + k] = G[18 + 3 * k + r] =
+          c * bb + g12 * h;
       G[27 + 3 * r + k] = G[27 + 3 * k + r] = c * bb + g22 * h;
     }
   for (int k = 0; k < 36; k++)
@@ -546,7 +547,7 @@ static void stage_fluid(tsgi_dyn *d, double t, const double *n, const double *nd
       r[k] = 0.5 * (n[6 * i + k] + n[6 * i + 3 + k]);
       rd[k] = 0.5 * (nd[6 * i + k] + nd[6 * i + 3 + k]);
     }
-    tsgi_fluid_bar_in in = {d->b + 3 * i, d->bd + 3 * i, r,         rd,      om,
+    tsgi_fluid_bar_in in = {d->b + 3 * i, d->bd + 3 * i, r,         rd,       om,
                             d->inv_l2[i], m->L[i],       m->dia[i], m->mA[i], NULL};
     if (d->general && m->fluid.has_surface) {
       tsgi_fluid_wet(&m->fluid, m->gravity, t, r, d->b + 3 * i, d->wet + i);

@@ -242,8 +242,7 @@ static void wetted_centre_forces(const tsg_fluid_def *f, const tsgi_fluid_bar_in
 /* A bar under a free surface (docs/physics.md): every fluid force acts on the wetted
  * segment only, at its centre (or integrated over it in strip theory). */
 static void wetted_bar(const tsg_fluid_def *f, const double g[3], double t,
-                       const tsgi_fluid_bar_in *in, double fR[3], double tauR[3],
-                       double *p_diss) {
+                       const tsgi_fluid_bar_in *in, double fR[3], double tauR[3], double *p_diss) {
   tsgi_wet wl;
   const tsgi_wet *w = in->wet;
   if (!w) {

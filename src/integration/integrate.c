@@ -14,7 +14,8 @@
  */
 #include "integration/integrate_impl.h"
 
-#include "fluid/fluid.h" /* tsgi_fluid_kinetic_energy (fluid books) */
+#include "dynamics/bar_mass.h" /* kinetic energy of bars with point masses */
+#include "fluid/fluid.h"          /* tsgi_fluid_kinetic_energy (fluid books) */
 
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
@@ -871,6 +872,14 @@ tsg_status tsg_sim_get_energy(const tsg_sim *s, tsg_energy *e) {
     for (int k = 0; k < 3; k++)
       rd[k] = 0.5 * (v1[k] + v2[k]);
     v3_sub(v2, v1, bd);
+    if (m->general_mass) { /* point masses: bar_mass.h */
+      const double *n1 = s->n_out + 6 * i;
+      double b[3];
+      v3_sub(n1 + 3, n1, b);
+      tsgi_bar_mass M = tsgi_model_bar_mass(m, i, s->n_out, s->t, 0);
+      ke += tsgi_bar_mass_energy(&M, b, 1.0 / v3_dot(b, b), rd, bd);
+      continue;
+    }
     ke += 0.5 * m->mb[i] * (v3_dot(rd, rd) + v3_dot(bd, bd) / 12.0);
   }
   memset(e, 0, sizeof *e);

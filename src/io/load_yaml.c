@@ -571,8 +571,8 @@ static int need_list(loader *L, const ynode *v, const char *what) {
 /* ---- the schema ------------------------------------------------------------------- */
 
 static const char *const top_names[] = {
-    "format",      "name",   "description",    "nodes",  "bars",  "strings",
-    "constraints", "loads",  "gravity",        "ground", "fluid", "initial_velocities",
+    "format",      "name",   "description",     "nodes",  "bars",  "strings",
+    "constraints", "loads",  "gravity",         "ground", "fluid", "initial_velocities",
     "simulation",  "output", "string_diameter", "masses"};
 enum {
   T_FORMAT,
@@ -799,8 +799,7 @@ static int load_masses(loader *L, const ynode *v) {
     if (need_map(L, e, NULL, "{node: i, mass: kg, diameter: m}") ||
         map_keys(L, e, NULL, mass_names, 3, f, NULL) || require(L, e, f[0], "node") ||
         require(L, e, f[1], "mass") || get_node_ref(L, f[0], "node", &pm.node) ||
-        get_num(L, f[1], "mass", &pm.mass) ||
-        (f[2] && get_num(L, f[2], "diameter", &pm.diameter)))
+        get_num(L, f[1], "mass", &pm.mass) || (f[2] && get_num(L, f[2], "diameter", &pm.diameter)))
       return 1;
     tsg_status st = tsg_model_add_mass(L->m, &pm);
     if (st) return builder_fail(L, st, e);
@@ -1108,8 +1107,7 @@ static int load_root(loader *L) {
       load_nodes(L, f[T_NODES]) || load_bars(L, f[T_BARS]) ||
       (f[T_STRINGS] && load_strings(L, f[T_STRINGS])) ||
       (f[T_CONSTRAINTS] && load_constraints(L, f[T_CONSTRAINTS])) ||
-      (f[T_LOADS] && load_loads(L, f[T_LOADS])) ||
-      (f[T_MASSES] && load_masses(L, f[T_MASSES])) ||
+      (f[T_LOADS] && load_loads(L, f[T_LOADS])) || (f[T_MASSES] && load_masses(L, f[T_MASSES])) ||
       (f[T_VELOCITIES] && load_velocities(L, f[T_VELOCITIES])) ||
       (f[T_GROUND] && load_ground(L, f[T_GROUND])) || (f[T_FLUID] && load_fluid(L, f[T_FLUID])) ||
       (f[T_SIMULATION] && load_simulation(L, f[T_SIMULATION])) ||

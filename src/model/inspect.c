@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/vec3.h"
+#include "dynamics/bar_mass.h"
 #include "dynamics/dynamics.h"
 #include "model/model_impl.h"
 
@@ -62,6 +63,11 @@ static double bar_end_force(const tsg_model *m, int i, const double *a) {
   double b[3], g1[3], g2[3], f1[3], f2[3];
   v3_sub(m->n0 + 6 * i + 3, m->n0 + 6 * i, b);
   const double il2 = 1.0 / v3_dot(b, b);
+  if (m->general_mass) { /* point masses, a free surface: bar_mass.h */
+    tsgi_bar_mass M = tsgi_model_bar_mass(m, i, m->n0, 0.0, 1);
+    tsgi_bar_mass_mul_nodal(&M, b, il2, a1, a2, f1, f2);
+    return fmax(v3_norm(f1), v3_norm(f2));
+  }
   for (int k = 0; k < 3; k++) {
     g1[k] = a1[k] / 3.0 + a2[k] / 6.0;
     g2[k] = a1[k] / 6.0 + a2[k] / 3.0;

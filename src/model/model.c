@@ -688,8 +688,8 @@ static tsg_status build_derived(tsg_model *m) {
   m->n0 = malloc(sizeof(double) * (size_t)nc);
   m->v0 = malloc(sizeof(double) * (size_t)nc);
   m->w = calloc((size_t)nc, sizeof(double));
-  if (!m->L || !m->mb || !m->dia || !m->mA || !m->end_mass || !m->end_sphere || !m->end_file_node || !m->fnode_start ||
-      !m->fnode_ends || !m->n0 || !m->v0 || !m->w)
+  if (!m->L || !m->mb || !m->dia || !m->mA || !m->end_mass || !m->end_sphere || !m->end_file_node ||
+      !m->fnode_start || !m->fnode_ends || !m->n0 || !m->v0 || !m->w)
     return TSG_ERR_NOMEM;
   for (int i = 0; i < nb; i++) {
     const tsg_bar_def *b = &m->bars[i];

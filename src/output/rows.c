@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "core/vec3.h"
+#include "dynamics/bar_mass.h"
 #include "fluid/fluid.h"
 #include "forces/forces.h"
 #include "output/output_impl.h"
@@ -128,9 +129,13 @@ static void end_forces(tsgo_rows *r, tsg_sim *sim) {
   }
 }
 
-/* Axial force of bar i, compression positive: the multiplier of the length constraint,
+static void bar_fluid(const tsgo_rows *r, tsg_sim *sim, int i, double fR[3]);
+
+/* Axial force of bar i, compression positive: the multiplier of the length constraint.
+   Along the bar, a r̈_t + g b̈_t = ê·(f1 + f2 + fR) and g r̈_t + c b̈_t = ½ ê·(f2 − f1) − C
+   with b̈_t = −‖ḃ‖²/l (bar_mass.h); for a uniform bar (g = 0, c = mb/12)
    C = −(½ b̂·(f2 − f1) + (mb/12) ‖ḃ‖²/l) (eq. 24 without the projector H). */
-static double bar_compression(const tsgo_rows *r, int i) {
+static double bar_compression(const tsgo_rows *r, tsg_sim *sim, int i) {
   const tsg_model *m = r->m;
   const double *n1 = r->n + 6 * i, *v1 = r->nd + 6 * i, *f1 = r->f + 6 * i;
   double b[3], bd[3], df[3];
@@ -138,7 +143,17 @@ static double bar_compression(const tsgo_rows *r, int i) {
   v3_sub(v1 + 3, v1, bd);
   v3_sub(f1 + 3, f1, df);
   double l = sqrt(v3_dot(b, b));
-  return -(0.5 * v3_dot(b, df) / l + m->mb[i] / 12.0 * v3_dot(bd, bd) / l);
+  if (!m->general_mass) return -(0.5 * v3_dot(b, df) / l + m->mb[i] / 12.0 * v3_dot(bd, bd) / l);
+  double me[2], fR[3] = {0, 0, 0}, Fr[3];
+  for (int e = 0; e < 2; e++)
+    me[e] = m->end_mass[2 * i + e] +
+            tsgi_fluid_sphere_added_mass(m, tsg_sim_time(sim), 2 * i + e, n1 + 3 * e);
+  const tsgi_bar_mass M = tsgi_bar_mass_rigid(m->mb[i], me[0], me[1]);
+  if (m->fluid.enabled) bar_fluid(r, sim, i, fR);
+  v3_add(f1, f1 + 3, Fr);
+  v3_add(Fr, fR, Fr);
+  const double bdd = -v3_dot(bd, bd) / l, rdd = (v3_dot(b, Fr) / l - M.ax.g * bdd) / M.ax.a;
+  return M.ax.g * rdd + M.ax.c * bdd - 0.5 * v3_dot(b, df) / l;
 }
 
 /* Fluid force fR on the centre of bar i (eq. 33): drag, friction, the ω×vt term and
@@ -187,7 +202,7 @@ static tsg_status fill_forces(tsgo_rows *r, tsg_sim *sim) {
   if (q & TSG_Q_BAR_FORCES) {
     end_forces(r, sim);
     for (int k = 0; k < r->nb; k++)
-      r->val[3][k] = bar_compression(r, r->bar[k]);
+      r->val[3][k] = bar_compression(r, sim, r->bar[k]);
   }
   if (q & TSG_Q_FLUID_FORCES)
     for (int k = 0; k < r->nb; k++) {

@@ -20,6 +20,7 @@
 
 #include "core/errbuf.h"
 #include "core/vec3.h"
+#include "dynamics/bar_mass.h"
 #include "dynamics/linearize.h"
 #include "statics/statics_impl.h"
 
@@ -124,6 +125,12 @@ static double mass_dot(const tsg_model *m, const double *n, const double *phi, c
     double il2 = 1.0 / v3_dot(b, b), mA = fluid ? m->mA[i] : 0.0;
     const double *p1 = phi + 6 * i, *p2 = p1 + 3, *s1 = psi + 6 * i, *s2 = s1 + 3;
     double g1[3], g2[3];
+    if (m->general_mass) { /* point masses, a free surface: bar_mass.h */
+      tsgi_bar_mass M = tsgi_model_bar_mass(m, i, n, 0.0, fluid);
+      tsgi_bar_mass_mul_nodal(&M, b, il2, s1, s2, mp1, mp2);
+      s += v3_dot(p1, mp1) + v3_dot(p2, mp2);
+      continue;
+    }
     for (int k = 0; k < 3; k++) {
       g1[k] = s1[k] / 3.0 + s2[k] / 6.0;
       g2[k] = s1[k] / 6.0 + s2[k] / 3.0;
