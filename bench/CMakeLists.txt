@@ -1,9 +1,9 @@
 # Benchmarks (option TSG_BUILD_BENCH; `make bench` builds build-bench in Release and runs
 # bench/run.sh). They link the static library and may include private headers from src/.
-set(TSG_BENCH_PROGRAMS bench_scale bench_ex1 bench_fixed_step)
+set(TSG_BENCH_PROGRAMS bench_scale bench_ex1 bench_fixed_step bench_stiff)
 # The programs (and headers) that measure internals on purpose: they alone may include
 # private headers of src/ (tests/cli/public_headers.sh checks every other bench file).
-set(TSG_BENCH_INTERNAL bench_scale bench_ex1 bench_common mujoco_compare)
+set(TSG_BENCH_INTERNAL bench_scale bench_ex1 bench_common mujoco_compare bench_stiff)
 foreach(name ${TSG_BENCH_PROGRAMS})
   add_executable(${name} ${name}.c)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

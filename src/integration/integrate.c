@@ -15,7 +15,7 @@
 #include "integration/integrate_impl.h"
 
 #include "dynamics/bar_mass.h" /* kinetic energy of bars with point masses */
-#include "fluid/fluid.h"          /* tsgi_fluid_kinetic_energy (fluid books) */
+#include "fluid/fluid.h"       /* tsgi_fluid_kinetic_energy (fluid books) */
 
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
@@ -26,12 +26,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "core/vec3.h"
 
-/* bdf's dense Jacobian (and CVODE's saved copy) may take at most this many bytes */
-#define BDF_DENSE_LIMIT 1e9
+/* Krylov vectors of bdf's SPGMR (restarts: none; CVODE's default tolerance 0.05) */
+#define BDF_MAXL 20
 
 void tsgi_sim_fail(tsg_sim *s, const char *fmt, ...) {
   va_list ap;
@@ -219,6 +220,22 @@ static int erk_init(tsg_sim *s, double t0, N_Vector atol) {
   return flag;
 }
 
+/* bdf's linear solver: the dense difference-quotient Jacobian for small models, else
+ * SPGMR with CVODE's products Jv and the sparse preconditioner of stiff.c. */
+static int bdf_linear_solver(tsg_sim *s) {
+  if (s->stiff) {
+    s->LS = SUNLinSol_SPGMR(s->y, SUN_PREC_LEFT, BDF_MAXL, s->ctx);
+    if (!s->LS) return -1;
+    tsgi_stiff_restart(s->stiff);
+    int flag = CVodeSetLinearSolver(s->mem, s->LS, NULL);
+    return flag | CVodeSetPreconditioner(s->mem, tsgi_stiff_psetup, tsgi_stiff_psolve);
+  }
+  s->J = SUNDenseMatrix(s->ny, s->ny, s->ctx);
+  s->LS = s->J ? SUNLinSol_Dense(s->y, s->J, s->ctx) : NULL;
+  if (!s->LS) return -1;
+  return CVodeSetLinearSolver(s->mem, s->LS, s->J); /* difference-quotient Jacobian */
+}
+
 static int bdf_init(tsg_sim *s, double t0, N_Vector atol) {
   s->mem = CVodeCreate(CV_BDF, s->ctx);
   if (!s->mem) return -1;
@@ -228,10 +245,7 @@ static int bdf_init(tsg_sim *s, double t0, N_Vector atol) {
   flag |= CVodeSVtolerances(s->mem, s->o.rtol, atol);
   flag |= CVodeSetMaxNumSteps(s->mem, s->o.max_steps);
   if (s->o.min_step > 0) flag |= CVodeSetMinStep(s->mem, s->o.min_step);
-  s->J = SUNDenseMatrix(s->ny, s->ny, s->ctx);
-  s->LS = s->J ? SUNLinSol_Dense(s->y, s->J, s->ctx) : NULL;
-  if (!s->LS) return -1;
-  flag |= CVodeSetLinearSolver(s->mem, s->LS, s->J); /* difference-quotient Jacobian */
+  if (bdf_linear_solver(s)) return -1;
   if (s->nroot > 0) {
     flag |= CVodeRootInit(s->mem, s->nroot, tsgi_event_roots);
     flag |= CVodeSetNoInactiveRootWarn(s->mem);
@@ -476,6 +490,7 @@ void tsg_sim_destroy(tsg_sim **ps) {
   if (!ps || !*ps) return;
   tsg_sim *s = *ps;
   integrator_free(s);
+  tsgi_stiff_destroy(&s->stiff);
   tsgi_fixed_free(s);
   tsgi_dense_free(s);
   if (s->y) N_VDestroy(s->y);
@@ -523,17 +538,36 @@ static tsg_status create_dynamics(tsg_sim *s) {
   return st;
 }
 
-/* bdf's difference-quotient Jacobian is dense: refuse it up front when too large. */
-static tsg_status check_bdf_size(tsg_sim *s) {
+/* bdf's Jacobian: dense up to tsgi_bdf_dense_max_ny state entries, else the sparse
+ * preconditioner of stiff.c; either is refused up front when its memory estimate
+ * exceeds tsgi_bdf_limit_bytes. */
+static tsg_status bdf_setup(tsg_sim *s) {
   if (!is_bdf(s)) return TSG_OK;
+  const double limit = tsgi_bdf_limit_bytes;
   double ny = (double)s->ny, bytes = 2.0 * ny * ny * sizeof(double);
-  if (bytes <= BDF_DENSE_LIMIT) return TSG_OK;
-  snprintf(s->err, sizeof s->err,
-           "the model is too large for bdf: its dense %d x %d Jacobian (and CVODE's saved "
-           "copy) would need %.3g GB, more than the %.3g GB bdf allows, and each Jacobian "
-           "costs %d right-hand sides; use dp45",
-           s->ny, s->ny, bytes / 1e9, BDF_DENSE_LIMIT / 1e9, s->ny);
-  return TSG_ERR_TOO_LARGE;
+  if (s->ny <= tsgi_bdf_dense_max_ny) {
+    if (bytes <= limit) return TSG_OK;
+    snprintf(s->err, sizeof s->err,
+             "the model is too large for bdf: its dense %d x %d Jacobian (and CVODE's saved "
+             "copy) would need %.3g GB, more than the %.3g GB bdf allows, and each Jacobian "
+             "costs %d right-hand sides; use dp45",
+             s->ny, s->ny, bytes / 1e9, limit / 1e9, s->ny);
+    return TSG_ERR_TOO_LARGE;
+  }
+  double sparse = 0;
+  tsg_status st = tsgi_stiff_create(s->m, &s->stiff, &sparse);
+  sparse += (BDF_MAXL + 8.0) * ny * sizeof(double); /* SPGMR's vectors */
+  if (!st && sparse > limit) {
+    st = TSG_ERR_TOO_LARGE;
+    tsgi_stiff_destroy(&s->stiff);
+  }
+  if (st == TSG_ERR_TOO_LARGE)
+    snprintf(s->err, sizeof s->err,
+             "the model is too large for bdf: its sparse %d x %d preconditioner, KLU's "
+             "factors and the Krylov vectors would need %.3g GB (a dense Jacobian %.3g GB), "
+             "more than the %.3g GB bdf allows; use dp45",
+             s->m->nr, s->m->nr, sparse / 1e9, bytes / 1e9, limit / 1e9);
+  return st;
 }
 
 /* Initial state (eq. 90) and a first evaluation: the constrained system must be solvable. */
@@ -567,6 +601,7 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   s->o = opt ? *opt : m->sim;
   s->first_contact = -1;
   s->ny = 2 * m->nr + NAUDIT;
+  if ((int)s->o.method == TSGI_METHOD_AUTO) s->o.method = tsgi_auto_method(m, &s->o);
   char msg[256];
   const char *bad = tsgi_sim_options_check(&s->o, msg, sizeof msg);
   if (bad) {
@@ -584,7 +619,7 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
     free(s);
     return TSG_ERR_ARG;
   }
-  tsg_status st = check_bdf_size(s);
+  tsg_status st = bdf_setup(s);
   if (!st) st = alloc_arrays(s);
   if (!st) st = create_dynamics(s);
   if (!st && SUNContext_Create(TSG_SUN_COMM_NULL, &s->ctx)) st = TSG_ERR_NOMEM;

@@ -13,7 +13,13 @@
 #include "dynamics/dynamics.h"
 #include "model/model_impl.h"
 
-#define NAUDIT 5     /* accumulated works at the end of the state */
+#define NAUDIT 5 /* accumulated works at the end of the state */
+
+/* `method: auto` (TSG_METHOD_AUTO once tsgflow.h has it): bdf or dp45 by the stiffness
+ * rule of docs/numerics.md §4.6, resolved in tsg_sim_create */
+#define TSGI_METHOD_AUTO 6
+
+typedef struct tsgi_stiff tsgi_stiff;
 #define TSGI_RING 16 /* right-hand sides remembered for the dense output */
 
 /* Dense output of dp45 from its own stages (Dormand-Prince continuous extension). */
@@ -43,6 +49,7 @@ struct tsg_sim {
   void *mem;     /* ARKODE ERKStep or CVODE memory (NULL for the fixed-step methods) */
   SUNMatrix J;
   SUNLinearSolver LS;
+  tsgi_stiff *stiff;      /* bdf beyond the dense size: Krylov with a sparse preconditioner */
   N_Vector fk[5];         /* fixed-step stages and scratch */
   int fixed_fsal;         /* verlet: fk[0] = f(tn, y) */
   double t;               /* time of the output state */
@@ -107,6 +114,43 @@ long tsgi_sim_dense_fallbacks(const tsg_sim *s);
 int tsgi_event_count(const tsg_model *m);
 int tsgi_event_roots(double t, N_Vector yv, double *g, void *data);
 void tsgi_event_record(tsg_sim *s, double t, const int *info);
+
+/* stiff.c: bdf's Newton-Krylov solve with a sparse preconditioner (KLU) */
+/// Memory bdf may take for its Jacobian (dense) or preconditioner (sparse), bytes (1e9);
+/// bdf uses the dense Jacobian up to tsgi_bdf_dense_max_ny state entries (400). Tests and
+/// benchmarks may change them before creating a simulation; nothing else writes them.
+extern double tsgi_bdf_limit_bytes;
+extern int tsgi_bdf_dense_max_ny;
+/// Pattern, colouring and symbolic analysis for @p m; *bytes is the memory estimate
+/// (also when TSG_ERR_TOO_LARGE is returned).
+tsg_status tsgi_stiff_create(const tsg_model *m, tsgi_stiff **out, double *bytes);
+void tsgi_stiff_destroy(tsgi_stiff **k);
+void tsgi_stiff_restart(tsgi_stiff *k);
+int tsgi_stiff_psetup(double t, N_Vector y, N_Vector fy, int jok, int *jcur, double gamma,
+                      void *data);
+int tsgi_stiff_psolve(double t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z, double gamma,
+                      double delta, int lr, void *data);
+/// The stiffest string of a model as a damped oscillator μ x'' + c x' + k x (μ: the end
+/// masses in series, a quarter of each bar at a node): its fastest root |λ| (1/s) and
+/// damping ratio, and the fastest rate any string's motion has (an underdamped string's
+/// ω, an overdamped one's slow root).
+typedef struct {
+  double fast, zeta, follow;
+  int string; /* 0-based, -1 without strings */
+} tsgi_stiffness;
+tsgi_stiffness tsgi_stiffness_of(const tsg_model *m);
+#define TSGI_AUTO_STEPS 5000.0 /* dp45 steps per simulated second held by stability */
+#define TSGI_AUTO_RATIO 36.0   /* fastest root over the fastest motion to follow */
+/// The method `auto` stands for on @p m with options @p o: TSG_METHOD_BDF or
+/// TSG_METHOD_DP45 (docs/numerics.md §4.6).
+tsg_method tsgi_auto_method(const tsg_model *m, const tsg_sim_options *o);
+/// Colours (rhs per Jacobian block), nonzeros of the pattern, Jacobians evaluated.
+int tsgi_stiff_colors(const tsgi_stiff *k);
+long tsgi_stiff_nnz(const tsgi_stiff *k);
+long tsgi_stiff_jac_evals(const tsgi_stiff *k);
+/// Entry (row, col) of the last preconditioner Jacobian: ∂q̈/∂q, or ∂q̈/∂v with
+/// @p velocity; 0 outside the pattern (tests).
+double tsgi_stiff_entry(const tsgi_stiff *k, int row, int col, int velocity);
 
 /* fixed.c */
 tsg_status tsgi_fixed_alloc(tsg_sim *s);

@@ -408,7 +408,7 @@ static void rows_cost_no_rhs(void) {
   tsg_model_destroy(&m);
 }
 
-/* A model whose bdf Jacobian would be too large: 700 free bars (nr = 4200). */
+/* 700 free bars (nr = 4200): bdf without a dense Jacobian; the dense one refused. */
 static void bdf_refused_up_front(void) {
   tsg_model *m = NULL;
   CHECK_OK(tsg_model_create(&m));
@@ -426,7 +426,15 @@ static void bdf_refused_up_front(void) {
   o.method = TSG_METHOD_BDF;
   tsg_sim *s = NULL;
   char err[512];
+  /* 700 free bars: past the dense Jacobian's size, bdf takes the sparse preconditioner */
+  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  CHECK(s && s->stiff);
+  tsg_sim_destroy(&s);
+  /* the dense Jacobian of this model (2 x 8405^2 doubles, 1.13 GB) is refused up front */
+  const int keep = tsgi_bdf_dense_max_ny;
+  tsgi_bdf_dense_max_ny = 1 << 30;
   CHECK(tsg_sim_create(m, &o, &s, err, sizeof err) == TSG_ERR_TOO_LARGE);
+  tsgi_bdf_dense_max_ny = keep;
   fprintf(stderr, "message: %s\n", err);
   CHECK(strstr(err, "GB") != NULL && s == NULL);
   tsg_model_destroy(&m);
