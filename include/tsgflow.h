@@ -223,8 +223,10 @@ typedef enum {
                              ///< docs/numerics.md); tsg_sim_create() refuses it
   TSG_METHOD_BDF = 3,        ///< variable-order BDF (CVODE), for stiff models
   TSG_METHOD_RK4 = 4,        ///< classical Runge-Kutta 4, fixed step (tsg_sim_step)
-  TSG_METHOD_VERLET = 5      ///< velocity Verlet with bar-length projection, fixed step,
+  TSG_METHOD_VERLET = 5,     ///< velocity Verlet with bar-length projection, fixed step,
                              ///< one right-hand side per step (long undamped runs)
+  TSG_METHOD_AUTO = 6        ///< bdf or dp45 by the stiffness rule of docs/numerics.md,
+                             ///< resolved by tsg_sim_create()
 } tsg_method;
 
 /// Linear solvers for the constrained equations of motion (eq. 61).

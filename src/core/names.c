@@ -11,6 +11,7 @@ static const char *const method_names[] = {
     [TSG_METHOD_BDF] = "bdf",
     [TSG_METHOD_RK4] = "rk4",
     [TSG_METHOD_VERLET] = "verlet",
+    [TSG_METHOD_AUTO] = "auto",
 };
 
 static const char *const solver_names[] = {

@@ -11,14 +11,6 @@
 #include <unistd.h>
 
 static const struct {
-  tsg_method m;
-  const char *name;
-} method_names[] = {{TSG_METHOD_DP45, "dp45"},
-                    {TSG_METHOD_VERNER65, "verner65"},
-                    {TSG_METHOD_FEHLBERG78, "fehlberg78"},
-                    {TSG_METHOD_BDF, "bdf"}};
-
-static const struct {
   tsg_solver s;
   const char *name;
 } solver_names[] = {{TSG_SOLVER_AUTO, "auto"},
@@ -26,10 +18,10 @@ static const struct {
                     {TSG_SOLVER_PI, "pi"},
                     {TSG_SOLVER_SPARSE, "sparse"}};
 
+/* Method names: the one table of src/core/names.c. */
 const char *tsgi_method_name(tsg_method m) {
-  for (size_t i = 0; i < sizeof method_names / sizeof method_names[0]; i++)
-    if (method_names[i].m == m) return method_names[i].name;
-  return "?";
+  const char *name = tsg_method_name(m);
+  return name ? name : "?";
 }
 
 const char *tsgi_solver_name(tsg_solver s) {
@@ -39,12 +31,7 @@ const char *tsgi_solver_name(tsg_solver s) {
 }
 
 int tsgi_method_parse(const char *name, tsg_method *out) {
-  for (size_t i = 0; i < sizeof method_names / sizeof method_names[0]; i++)
-    if (!strcmp(method_names[i].name, name)) {
-      *out = method_names[i].m;
-      return 0;
-    }
-  return -1;
+  return tsg_method_from_name(name, out) ? -1 : 0;
 }
 
 int tsgi_solver_parse(const char *name, tsg_solver *out) {

@@ -396,7 +396,7 @@ const char *tsgi_sim_options_check(const tsg_sim_options *o, char *msg, size_t n
     BAD("min_step", "min_step must be >= 0 s, got %g", o->min_step);
   if (!(isfinite(o->max_drift) && o->max_drift > 0))
     BAD("max_drift", "max_drift must be > 0 m, got %g", o->max_drift);
-  if ((int)o->method < TSG_METHOD_DP45 || (int)o->method > TSG_METHOD_VERLET)
+  if ((int)o->method < TSG_METHOD_DP45 || (int)o->method > TSG_METHOD_AUTO)
     BAD("method", "unknown method %d", (int)o->method);
   if (!(isfinite(o->fixed_step) && o->fixed_step >= 0))
     BAD("fixed_step", "fixed_step must be >= 0 s, got %g", o->fixed_step);
