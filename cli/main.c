@@ -1,8 +1,15 @@
-/* tsgflow command line entry point: dispatch to subcommands. */
+/* tsgflow command line entry point: dispatch to subcommands.
+ *
+ * Built twice (root CMakeLists.txt, docs/benchmarks.md §4): tsgflow-full has every
+ * command; tsgflow (TSG_CLI_LIGHT) has check, run, generate and sweep and hands every other
+ * command to tsgflow-full beside it, so that a run never maps PLplot or OpenBLAS. */
 #include "cli.h"
 
+#include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "tsgflow.h"
 
@@ -49,6 +56,32 @@ int cli_exit_for(tsg_status status) {
   }
 }
 
+#ifdef TSG_CLI_LIGHT
+/* Run the command argv[0] (argv[-1] is "tsgflow") in tsgflow-full beside this program. */
+static int hand_over(int argc, char **argv) {
+  (void)argc;
+  char self[PATH_MAX], helper[PATH_MAX + 16];
+  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) {
+    fprintf(stderr, "tsgflow %s: cannot locate this program (/proc/self/exe): %s\n", argv[0],
+            strerror(errno));
+    return EXIT_INTERNAL;
+  }
+  self[n] = 0;
+  char *slash = strrchr(self, '/');
+  if (slash) *slash = 0;
+  snprintf(helper, sizeof helper, "%s/tsgflow-full", self);
+  fflush(NULL);
+  argv[-1] = helper;
+  execv(helper, argv - 1);
+  fprintf(stderr, "tsgflow %s: this command runs in %s: %s\n", argv[0], helper, strerror(errno));
+  return EXIT_INTERNAL;
+}
+#define FULL(fn) hand_over
+#else
+#define FULL(fn) fn
+#endif
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     usage(stderr);
@@ -66,12 +99,17 @@ int main(int argc, char **argv) {
   static const struct {
     const char *name;
     int (*fn)(int, char **);
-  } cmds[] = {{"check", cmd_check},         {"run", cmd_run},
-              {"generate", cmd_generate},   {"paper", cmd_paper},
-              {"plot", cmd_plot},           {"prestress", cmd_statics}, /* statics: cli/statics.c */
-              {"equilibrium", cmd_statics}, {"modes", cmd_statics},
-              {"formfind", cmd_statics},    {"sweep", cmd_sweep},
-              {"animate", cmd_animate}}; /* sweep: cli/sweep.c (H8); animate: cli/animate.c (H6) */
+  } cmds[] = {{"check", cmd_check},
+              {"run", cmd_run},
+              {"generate", cmd_generate},
+              {"paper", FULL(cmd_paper)},
+              {"plot", FULL(cmd_plot)},
+              {"prestress", FULL(cmd_statics)}, /* statics: cli/statics.c */
+              {"equilibrium", FULL(cmd_statics)},
+              {"modes", FULL(cmd_statics)},
+              {"formfind", FULL(cmd_statics)},
+              {"sweep", cmd_sweep},            /* cli/sweep.c (H8) */
+              {"animate", FULL(cmd_animate)}}; /* cli/animate.c (H6) */
   for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
     if (!strcmp(cmd, cmds[i].name)) return cmds[i].fn(argc - 1, argv + 1);
   fprintf(stderr, "tsgflow: unknown command '%s' (try tsgflow --help)\n", cmd);

@@ -2,18 +2,23 @@
  * extendible dimension (chunked along time, shuffled and deflated), /energy/<term>,
  * the 1-based member numbers (/nodes/id, /strings/id, /bars/id) and attributes (units,
  * the model's text, the version, the options). Every row is appended and flushed, so a
- * killed run leaves a file that reads back up to its last row. */
+ * killed run leaves a file that reads back up to its last row.
+ *
+ * This file is the HDF5 module libtsgflow-hdf5.so (src/output/h5mod.h), not part of
+ * libtsgflow: it calls nothing of the library (the quantity table and the version come in
+ * tsgo_h5_ctx), so that it links HDF5 and libc only. */
 #include <hdf5.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "output/output_impl.h"
+#include "output/h5mod.h"
 
 #define H5_CHUNK_BYTES ((size_t)16 * 1024) /* target size of a chunk */
 #define H5_DEFLATE_MAX ((size_t)64 * 1024) /* rows above this are not compressed */
 
 struct tsgo_h5 {
+  const tsgo_h5_ctx *ctx;
   hid_t file;
   hid_t time;
   hid_t ds[TSGO_NQ];          /* quantity datasets (energy: unused) */
@@ -91,26 +96,26 @@ static int write_ids(hid_t file, const char *path, const int *idx, int n) {
   return e < 0 ? -1 : 0;
 }
 
-static int root_attrs(hid_t file, const tsg_output_meta *meta) {
+static int root_attrs(hid_t file, const tsgo_h5_ctx *ctx, const tsg_output_meta *meta) {
   const char *units = "time s, length m, velocity m/s, force N, energy J";
   return put_string_attr(file, "format", "tsgflow-results/1") ||
-         put_string_attr(file, "tsgflow_version", tsg_version()) ||
+         put_string_attr(file, "tsgflow_version", ctx->version) ||
          put_string_attr(file, "units", units) ||
          put_string_attr(file, "model", meta && meta->model_text ? meta->model_text : "") ||
          put_string_attr(file, "options", meta && meta->options_text ? meta->options_text : "");
 }
 
 static int create_all(tsgo_h5 *h, const tsgo_rows *r, const tsg_output_meta *meta) {
-  if (root_attrs(h->file, meta)) return -1;
+  if (root_attrs(h->file, h->ctx, meta)) return -1;
   h->time = make_series(h->file, "/time", 0, NULL, "s");
   if (h->time < 0) return -1;
   for (int qi = 0; qi < TSGO_NQ; qi++) {
-    const tsgo_quantity *q = &tsgo_quantities[qi];
+    const tsgo_quantity *q = &h->ctx->quantities[qi];
     if (!(r->q & q->bit) || !r->count[qi]) continue;
     if (q->member == 'e') {
       for (int k = 0; k < TSGO_NENERGY; k++) {
         char p[64];
-        snprintf(p, sizeof p, "/energy/%s", tsgo_energy_names[k]);
+        snprintf(p, sizeof p, "/energy/%s", h->ctx->energy_names[k]);
         if ((h->energy[k] = make_series(h->file, p, 0, NULL, "J")) < 0) return -1;
       }
       continue;
@@ -138,11 +143,11 @@ static int reopen_all(tsgo_h5 *h, const tsgo_rows *r, long keep) {
   H5Sclose(sp);
   if ((long)n < keep) return -1;
   for (int qi = 0; qi < TSGO_NQ; qi++) {
-    const tsgo_quantity *q = &tsgo_quantities[qi];
+    const tsgo_quantity *q = &h->ctx->quantities[qi];
     if (!(r->q & q->bit) || !r->count[qi]) continue;
     for (int k = 0; k < (q->member == 'e' ? TSGO_NENERGY : 1); k++) {
       char p[64];
-      snprintf(p, sizeof p, "/energy/%s", tsgo_energy_names[k]);
+      snprintf(p, sizeof p, "/energy/%s", h->ctx->energy_names[k]);
       hid_t ds = H5Dopen2(h->file, q->member == 'e' ? p : q->h5, H5P_DEFAULT);
       if (ds < 0) return -1;
       *(q->member == 'e' ? &h->energy[k] : &h->ds[qi]) = ds;
@@ -152,11 +157,12 @@ static int reopen_all(tsgo_h5 *h, const tsgo_rows *r, long keep) {
   return 0;
 }
 
-tsg_status tsgo_h5_open(tsgo_h5 **out, const tsgo_rows *r, const char *dir,
-                        const tsg_output_meta *meta, char *err, size_t n) {
+static tsg_status h5_open(const tsgo_h5_ctx *ctx, tsgo_h5 **out, const tsgo_rows *r,
+                          const char *dir, const tsg_output_meta *meta, char *err, size_t n) {
   tsgo_h5 *h = calloc(1, sizeof *h);
   if (!h) return TSG_ERR_NOMEM;
   *out = h;
+  h->ctx = ctx;
   h->file = h->time = -1;
   for (int k = 0; k < TSGO_NQ; k++)
     h->ds[k] = -1;
@@ -206,11 +212,11 @@ static int append(hid_t ds, hsize_t row, const double *v) {
   return e < 0 ? -1 : 0;
 }
 
-tsg_status tsgo_h5_write(tsgo_h5 *h, const tsgo_rows *r, char *err, size_t n) {
+static tsg_status h5_write(tsgo_h5 *h, const tsgo_rows *r, char *err, size_t n) {
   int bad = 0; /* /time last: a killed run's /time never runs ahead of the data */
   for (int qi = 0; qi < TSGO_NQ && !bad; qi++) {
-    if (!(r->q & tsgo_quantities[qi].bit) || !r->count[qi]) continue;
-    if (tsgo_quantities[qi].member == 'e')
+    if (!(r->q & h->ctx->quantities[qi].bit) || !r->count[qi]) continue;
+    if (h->ctx->quantities[qi].member == 'e')
       for (int k = 0; k < TSGO_NENERGY && !bad; k++)
         bad = append(h->energy[k], h->rows, r->val[qi] + k);
     else
@@ -225,7 +231,7 @@ tsg_status tsgo_h5_write(tsgo_h5 *h, const tsgo_rows *r, char *err, size_t n) {
   return TSG_OK;
 }
 
-tsg_status tsgo_h5_close(tsgo_h5 **ph) {
+static tsg_status h5_close(tsgo_h5 **ph) {
   tsgo_h5 *h = ph ? *ph : NULL;
   if (!h) return TSG_OK;
   for (int k = 0; k < TSGO_NQ; k++)
@@ -238,3 +244,73 @@ tsg_status tsgo_h5_close(tsgo_h5 **ph) {
   *ph = NULL;
   return e < 0 ? TSG_ERR_IO : TSG_OK;
 }
+
+/* ---- reading results.h5 back (tsg_results_read) ---- */
+
+static int fail(char *err, size_t n, const char *fmt, const char *path) {
+  if (err && n) snprintf(err, n, fmt, path);
+  return -1;
+}
+
+/* Read a whole dataset of doubles or ints; dims receives its extent (up to 3). */
+static void *h5_read(hid_t f, const char *path, hid_t type, size_t elem, hsize_t dims[3]) {
+  if (H5Lexists(f, path, H5P_DEFAULT) <= 0) return NULL;
+  hid_t ds = H5Dopen2(f, path, H5P_DEFAULT);
+  if (ds < 0) return NULL;
+  hid_t sp = H5Dget_space(ds);
+  dims[0] = dims[1] = dims[2] = 1;
+  H5Sget_simple_extent_dims(sp, dims, NULL);
+  H5Sclose(sp);
+  size_t n = (size_t)(dims[0] * dims[1] * dims[2]);
+  void *v = malloc(n * elem + 1);
+  if (v && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
+    free(v);
+    v = NULL;
+  }
+  H5Dclose(ds);
+  return v;
+}
+
+static int h5_read_results(const char *path, tsg_results *r, char *err, size_t n) {
+  h5_quiet();
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return fail(err, n, "%s: not a readable HDF5 file", path);
+  hsize_t dt[3], dp[3], dv[3], di[3], ds[3], dsi[3];
+  r->t = h5_read(f, "/time", H5T_NATIVE_DOUBLE, sizeof(double), dt);
+  r->xyz = h5_read(f, "/nodes/position", H5T_NATIVE_DOUBLE, sizeof(double), dp);
+  r->vel = h5_read(f, "/nodes/velocity", H5T_NATIVE_DOUBLE, sizeof(double), dv);
+  r->node_ids = h5_read(f, "/nodes/id", H5T_NATIVE_INT, sizeof(int), di);
+  r->tension = h5_read(f, "/strings/tension", H5T_NATIVE_DOUBLE, sizeof(double), ds);
+  r->string_ids = h5_read(f, "/strings/id", H5T_NATIVE_INT, sizeof(int), dsi);
+  H5Fclose(f);
+  if (!r->t || !r->xyz || !r->node_ids || dp[0] < dt[0] || dp[1] != di[0])
+    return fail(err, n, "%s: no /time, /nodes/position and /nodes/id that agree", path);
+  r->rows = (int)dt[0]; /* /time is written last: a killed run's rows up to it are whole */
+  r->nodes = (int)dp[1];
+  if (r->vel && dv[1] != dp[1]) free(r->vel), r->vel = NULL;
+  if (r->tension && r->string_ids && ds[1] == dsi[0] && ds[0] >= dt[0]) {
+    r->strings = (int)ds[1];
+  } else {
+    free(r->tension), free(r->string_ids);
+    r->tension = NULL, r->string_ids = NULL;
+  }
+  return 0;
+}
+
+/* ---- the module's entry ---- */
+
+static const tsgo_h5_api h5_api = {TSGO_H5_ABI,        sizeof(tsgo_rows), sizeof(tsg_results),
+                                   TSG_VERSION_STRING, h5_open,           h5_write,
+                                   h5_close,           h5_read_results};
+
+#ifdef TSGO_H5_BUILTIN
+const tsgo_h5_api *tsgo_h5_builtin(void) __attribute__((visibility("hidden")));
+const tsgo_h5_api *tsgo_h5_builtin(void) {
+  return &h5_api;
+}
+#else
+__attribute__((visibility("default"))) const tsgo_h5_api *tsgflow_hdf5_module(void);
+const tsgo_h5_api *tsgflow_hdf5_module(void) {
+  return &h5_api;
+}
+#endif

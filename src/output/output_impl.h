@@ -58,11 +58,14 @@ tsg_status tsgo_csv_write(tsgo_csv *c, const tsgo_rows *r, char *err, size_t n);
 tsg_status tsgo_csv_close(tsgo_csv **c);
 
 /* ---- HDF5: results.h5 ---------------------------------------------------------- */
+/* These four load the HDF5 module on first use (src/output/h5load.c, h5mod.h). */
 typedef struct tsgo_h5 tsgo_h5;
 tsg_status tsgo_h5_open(tsgo_h5 **out, const tsgo_rows *r, const char *dir,
                         const tsg_output_meta *meta, char *err, size_t n);
 tsg_status tsgo_h5_write(tsgo_h5 *h, const tsgo_rows *r, char *err, size_t n);
 tsg_status tsgo_h5_close(tsgo_h5 **h);
+/* Read results.h5 at @p path (tsg_results_read): 0, or −1 with a message in @p err. */
+int tsgo_h5_read(const char *path, tsg_results *r, char *err, size_t n);
 
 /* ---- VTK: vtk/frame_NNNNN.vtp and run.pvd ---------------------------------------- */
 typedef struct tsgo_vtk tsgo_vtk;

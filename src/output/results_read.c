@@ -1,6 +1,5 @@
-/* Reading a run's time series back: results.h5 if present, else trajectory.csv (and
- * tensions.csv when it exists). */
-#include <hdf5.h>
+/* Reading a run's time series back: results.h5 if present (through the HDF5 module,
+ * src/output/h5load.c), else trajectory.csv (and tensions.csv when it exists). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,53 +11,6 @@
 static int fail(char *err, size_t n, const char *fmt, const char *path) {
   if (err && n) snprintf(err, n, fmt, path);
   return -1;
-}
-
-/* ---- HDF5 ---- */
-
-/* Read a whole dataset of doubles or ints; dims receives its extent (up to 3). */
-static void *h5_read(hid_t f, const char *path, hid_t type, size_t elem, hsize_t dims[3]) {
-  if (H5Lexists(f, path, H5P_DEFAULT) <= 0) return NULL;
-  hid_t ds = H5Dopen2(f, path, H5P_DEFAULT);
-  if (ds < 0) return NULL;
-  hid_t sp = H5Dget_space(ds);
-  dims[0] = dims[1] = dims[2] = 1;
-  H5Sget_simple_extent_dims(sp, dims, NULL);
-  H5Sclose(sp);
-  size_t n = (size_t)(dims[0] * dims[1] * dims[2]);
-  void *v = malloc(n * elem + 1);
-  if (v && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
-    free(v);
-    v = NULL;
-  }
-  H5Dclose(ds);
-  return v;
-}
-
-static int read_h5(const char *path, tsg_results *r, char *err, size_t n) {
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return fail(err, n, "%s: not a readable HDF5 file", path);
-  hsize_t dt[3], dp[3], dv[3], di[3], ds[3], dsi[3];
-  r->t = h5_read(f, "/time", H5T_NATIVE_DOUBLE, sizeof(double), dt);
-  r->xyz = h5_read(f, "/nodes/position", H5T_NATIVE_DOUBLE, sizeof(double), dp);
-  r->vel = h5_read(f, "/nodes/velocity", H5T_NATIVE_DOUBLE, sizeof(double), dv);
-  r->node_ids = h5_read(f, "/nodes/id", H5T_NATIVE_INT, sizeof(int), di);
-  r->tension = h5_read(f, "/strings/tension", H5T_NATIVE_DOUBLE, sizeof(double), ds);
-  r->string_ids = h5_read(f, "/strings/id", H5T_NATIVE_INT, sizeof(int), dsi);
-  H5Fclose(f);
-  if (!r->t || !r->xyz || !r->node_ids || dp[0] < dt[0] || dp[1] != di[0])
-    return fail(err, n, "%s: no /time, /nodes/position and /nodes/id that agree", path);
-  r->rows = (int)dt[0]; /* /time is written last: a killed run's rows up to it are whole */
-  r->nodes = (int)dp[1];
-  if (r->vel && dv[1] != dp[1]) free(r->vel), r->vel = NULL;
-  if (r->tension && r->string_ids && ds[1] == dsi[0] && ds[0] >= dt[0]) {
-    r->strings = (int)ds[1];
-  } else {
-    free(r->tension), free(r->string_ids);
-    r->tension = NULL, r->string_ids = NULL;
-  }
-  return 0;
 }
 
 /* ---- CSV ---- */
@@ -191,7 +143,7 @@ tsg_status tsg_results_read(const char *dir, tsg_results *r, char *err, size_t n
   memset(r, 0, sizeof *r);
   char path[4200];
   snprintf(path, sizeof path, "%s/results.h5", dir);
-  int bad = access(path, R_OK) == 0 ? read_h5(path, r, err, n) : read_csv(dir, r, err, n);
+  int bad = access(path, R_OK) == 0 ? tsgo_h5_read(path, r, err, n) : read_csv(dir, r, err, n);
   if (bad) tsg_results_free(r);
   return bad ? TSG_ERR_IO : TSG_OK;
 }
