@@ -1,7 +1,7 @@
 /* bdf against dp45 on stiff towers (issue 12 item 4; docs/numerics.md §4.6).
  *
  *   bench_stiff [--bars N] [--kind tower2|tower1] [--k K] [--c C] [--t-end T]
- *               [--rtol R] [--atol A] [--method dp45|bdf|auto] [--dense] [--ref RTOL]
+ *               [--rtol R] [--atol A] [--method dp45|bdf|auto] [--dense|--sparse] [--ref RTOL]
  *               [--load F]
  *
  * Builds the benchmark tower of bench_common.h (in water, the pseudo-random loads of up
@@ -10,9 +10,9 @@
  * hand sides, bdf's Jacobians (colours, pattern) and linear iterations, peak memory, and
  * with --ref the largest node-position difference at T against dp45 at rtol RTOL.
  * --dense forces bdf's dense difference-quotient Jacobian (the path before the sparse
- * preconditioner) whatever the size. One configuration per process, so that the peak
- * memory is that configuration's. Without arguments: the 300-bar tower, k = 1e6 N/m,
- * c = 10 N·s/m, 0.01 s, bdf. */
+ * preconditioner) whatever the size, --sparse the sparse preconditioner. One configuration per
+ * process, so that the peak memory is that configuration's. Without arguments: the 300-bar tower, k
+ * = 1e6 N/m, c = 10 N·s/m, 0.01 s, bdf. */
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 
@@ -31,8 +31,8 @@ static int parse(int argc, char **argv, args *a) {
   *a = (args){300, "tower2", 1e6, 10, 0.01, 1e-6, 1e-9, 0, LOAD_N, "bdf", 0};
   for (int i = 1; i < argc; i++) {
     const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(o, "--dense")) {
-      a->dense = 1;
+    if (!strcmp(o, "--dense") || !strcmp(o, "--sparse")) {
+      a->dense = o[2] == 'd' ? 1 : -1;
       continue;
     }
     if (!v) return -1;
@@ -128,7 +128,7 @@ int main(int argc, char **argv) {
   const char *picked = "";
   if ((int)o.method == TSGI_METHOD_AUTO)
     picked = tsgi_auto_method(m, &o) == TSG_METHOD_BDF ? " (auto: bdf)" : " (auto: dp45)";
-  if (a.dense) tsgi_bdf_dense_max_ny = 1 << 30;
+  if (a.dense) tsgi_bdf_dense_max_ny = a.dense > 0 ? 1 << 30 : 0;
   double *x = malloc(sizeof(double) * 3 * (size_t)m->n_nodes);
   double *xr = malloc(sizeof(double) * 3 * (size_t)m->n_nodes);
   double cpu = 0;
@@ -140,7 +140,10 @@ int main(int argc, char **argv) {
     printf("%s %d bars (nr %d) k %g c %g t_end %g rtol %g: %s%s%s: cpu %.3f s, %ld steps, "
            "%ld rhs",
            a.kind, m->nb, m->nr, a.k, a.c, a.t_end, a.rtol, a.method, picked,
-           a.dense ? " dense" : "", cpu, st.steps, st.rhs_evals);
+           a.dense > 0   ? " dense"
+           : a.dense < 0 ? " sparse"
+                         : "",
+           cpu, st.steps, st.rhs_evals);
     if (jacs >= 0)
       printf(", %ld jacobians (%d colours, %ld nnz), %ld lin iters", jacs, colors, nnz, lin);
     printf(", peak %.0f MB", bench_maxrss_mb());

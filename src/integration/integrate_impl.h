@@ -117,7 +117,7 @@ void tsgi_event_record(tsg_sim *s, double t, const int *info);
 
 /* stiff.c: bdf's Newton-Krylov solve with a sparse preconditioner (KLU) */
 /// Memory bdf may take for its Jacobian (dense) or preconditioner (sparse), bytes (1e9);
-/// bdf uses the dense Jacobian up to tsgi_bdf_dense_max_ny state entries (400). Tests and
+/// bdf uses the dense Jacobian up to tsgi_bdf_dense_max_ny state entries (80). Tests and
 /// benchmarks may change them before creating a simulation; nothing else writes them.
 extern double tsgi_bdf_limit_bytes;
 extern int tsgi_bdf_dense_max_ny;

@@ -46,7 +46,7 @@ struct tsgi_stiff {
 };
 
 double tsgi_bdf_limit_bytes = 1e9;
-int tsgi_bdf_dense_max_ny = 400;
+int tsgi_bdf_dense_max_ny = 80;
 
 void tsgi_stiff_destroy(tsgi_stiff **pk) {
   if (!pk || !*pk) return;
