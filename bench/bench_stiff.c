@@ -119,14 +119,12 @@ int main(int argc, char **argv) {
   o.t_end = a.t_end;
   o.rtol = a.rtol;
   o.atol = a.atol;
-  if (!strcmp(a.method, "auto"))
-    o.method = (tsg_method)TSGI_METHOD_AUTO;
-  else if (tsg_method_from_name(a.method, &o.method)) {
+  if (tsg_method_from_name(a.method, &o.method)) {
     fprintf(stderr, "bench_stiff: unknown method %s\n", a.method);
     return 2;
   }
   const char *picked = "";
-  if ((int)o.method == TSGI_METHOD_AUTO)
+  if (o.method == TSG_METHOD_AUTO)
     picked = tsgi_auto_method(m, &o) == TSG_METHOD_BDF ? " (auto: bdf)" : " (auto: dp45)";
   if (a.dense) tsgi_bdf_dense_max_ny = a.dense > 0 ? 1 << 30 : 0;
   double *x = malloc(sizeof(double) * 3 * (size_t)m->n_nodes);

@@ -601,7 +601,7 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
   s->o = opt ? *opt : m->sim;
   s->first_contact = -1;
   s->ny = 2 * m->nr + NAUDIT;
-  if ((int)s->o.method == TSGI_METHOD_AUTO) s->o.method = tsgi_auto_method(m, &s->o);
+  if (s->o.method == TSG_METHOD_AUTO) s->o.method = tsgi_auto_method(m, &s->o);
   char msg[256];
   const char *bad = tsgi_sim_options_check(&s->o, msg, sizeof msg);
   if (bad) {

@@ -15,10 +15,6 @@
 
 #define NAUDIT 5 /* accumulated works at the end of the state */
 
-/* `method: auto` (TSG_METHOD_AUTO once tsgflow.h has it): bdf or dp45 by the stiffness
- * rule of docs/numerics.md §4.6, resolved in tsg_sim_create */
-#define TSGI_METHOD_AUTO 6
-
 typedef struct tsgi_stiff tsgi_stiff;
 #define TSGI_RING 16 /* right-hand sides remembered for the dense output */
 

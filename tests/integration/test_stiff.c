@@ -208,7 +208,7 @@ static void auto_picks(void) {
     tsgi_stiffness r = tsgi_stiffness_of(m);
     fprintf(stderr, "c %g: fastest root %.4g 1/s, zeta %.3g, fastest motion %.4g 1/s\n", c[i],
             r.fast, r.zeta, r.follow);
-    tsg_sim_options o = opts((tsg_method)TSGI_METHOD_AUTO, 1e-6, 1e-9, 0.001);
+    tsg_sim_options o = opts(TSG_METHOD_AUTO, 1e-6, 1e-9, 0.001);
     tsg_sim *s = NULL;
     char err[512];
     CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
