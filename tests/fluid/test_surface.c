@@ -8,6 +8,7 @@
 #include "fluid/fluid.h"
 #include "tsg_test.h"
 #include "tsgflow.h"
+#include "tsgflow_statics.h"
 
 #define PI 3.14159265358979323846
 
@@ -170,8 +171,48 @@ static void test_dry_and_half(void) {
   CHECK_REL(tau[1], -arm * fR[2], 1e-12); /* τ_y = z·F_x − x·F_z */
 }
 
+/* Statics on the same floating bar, by another path (Newton on the static residual and the
+ * linearisation): the equilibrium is at the draft and the heave mode has the frequency
+ * √(ρ g A/m)/2π. */
+static void test_heave_statics(void) {
+  const double L = 2.0, d = 0.1, mb = 5.0, rho = 1000, g = 9.81, A = PI * d * d / 4;
+  const double draft = mb / (rho * A), z1 = -draft - 0.3;
+  char text[1024];
+  snprintf(text, sizeof text,
+           "format: tsgflow/1\n"
+           "nodes: [[0, 0, %.17g], [0, 0, %.17g]]\n"
+           "bars: [{nodes: [1, 2], mass: %g, diameter: %g}]\n"
+           "constraints: [{fix: 1, axes: [x, y]}, {fix: 2, axes: [x, y]}]\n"
+           "gravity: [0, 0, -%g]\n"
+           "fluid: {density: %g, viscosity: 1e-3, surface: 0}\n",
+           z1, z1 + L, mb, d, g, rho);
+  tsg_model *m = load_text(text);
+  CHECK(m != NULL);
+  if (!m) return;
+  tsg_modes_options o = tsg_default_modes_options();
+  tsg_modes_result r;
+  char err[256] = "";
+  tsg_status st = tsg_modes(m, &o, &r, err, sizeof err);
+  CHECK_OK(st);
+  if (st) fprintf(stderr, "%s\n", err);
+  if (!st) {
+    MEASURE("statics: equilibrium z of the lower end + draft (m)", r.xyz[2] + draft);
+    CHECK_NEAR(r.xyz[2], -draft, 1e-9);
+    CHECK(r.count >= 1);
+    if (r.count >= 1) {
+      double f0 = sqrt(rho * g * A / mb) / (2 * PI);
+      MEASURE("statics: heave mode (Hz)", r.modes[0].frequency_hz);
+      MEASURE("analytic (Hz)", f0);
+      CHECK_REL(r.modes[0].frequency_hz, f0, 1e-6);
+    }
+    tsg_modes_result_free(&r);
+  }
+  tsg_model_destroy(&m);
+}
+
 int main(void) {
   RUN(test_heave);
+  RUN(test_heave_statics);
   RUN(test_hinged_bar);
   RUN(test_pile);
   RUN(test_dry_and_half);
