@@ -340,7 +340,7 @@ def test_method_names_are_the_librarys():
     # the one table of src/core/names.c: fehlberg78 left the menu (refused with the
     # reason), rk4 and verlet are fixed-step methods
     assert tsgflow._tsgflow.methods() == ["dp45", "verner65", "fehlberg78", "bdf", "rk4",
-                                          "verlet"]
+                                          "verlet", "auto"]
     m = tsgflow.load(os.path.join(PAPER, "ex1_free_vacuum.yaml"))
     for method in ("rk4", "verlet"):
         r = tsgflow.simulate(m, t_end=0.05, method=method)
