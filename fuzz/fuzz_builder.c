@@ -295,13 +295,13 @@ static void op_save(state *S) {
   tsg_status st = FUZZ_STATUS(tsg_model_save(S->m, path, err, sizeof err));
   if (st) {
     fprintf(stderr, "fuzz_builder: tsg_model_save failed: %s\n", err);
-    FUZZ_ASSERT(!"tsg_model_save of a finalised model failed");
+    FUZZ_ASSERT(0 && "tsg_model_save of a finalised model failed");
   }
   tsg_model *m2 = NULL;
   st = FUZZ_STATUS(tsg_model_load(path, &m2, err, sizeof err));
   if (st) {
     fprintf(stderr, "fuzz_builder: the saved model does not load back: %s\n", err);
-    FUZZ_ASSERT(!"round trip: a finalised model, saved, does not load back");
+    FUZZ_ASSERT(0 && "round trip: a finalised model, saved, does not load back");
   }
   tsg_model_info a, b;
   FUZZ_ASSERT(FUZZ_STATUS(tsg_model_get_info(S->m, &a)) == TSG_OK);

@@ -8,9 +8,11 @@
  * text with "error: "; a loaded model is finalised, its getters work, and it survives
  * a tsg_model_save() -> tsg_model_load() round trip unchanged (sizes, node positions,
  * rest lengths, simulation options, bit for bit). A loaded model is then simulated
- * for a few bounded steps (fuzz_common.h).
+ * for a few bounded steps (fuzz_common.h) and run as `tsgflow run` runs it, its output
+ * files written, read back and resumed (fuzz_run.h), bounded the same way.
  */
 #include "fuzz_common.h"
+#include "fuzz_run.h"
 
 #include <stdint.h>
 
@@ -67,13 +69,13 @@ static void check_model(const tsg_model *m) {
     tsg_status st = FUZZ_STATUS(tsg_model_save(m, rt, err, sizeof err));
     if (st) {
       fprintf(stderr, "fuzz_loader: tsg_model_save failed: %s\n", err);
-      FUZZ_ASSERT(!"tsg_model_save of a loaded model failed");
+      FUZZ_ASSERT(0 && "tsg_model_save of a loaded model failed");
     }
     tsg_model *m2 = NULL;
     st = FUZZ_STATUS(tsg_model_load(rt, &m2, err, sizeof err));
     if (st) {
       fprintf(stderr, "fuzz_loader: the saved model does not load back: %s\n", err);
-      FUZZ_ASSERT(!"round trip: tsg_model_load of tsg_model_save's file failed");
+      FUZZ_ASSERT(0 && "round trip: tsg_model_load of tsg_model_save's file failed");
     }
     tsg_sim_options o1, o2;
     FUZZ_STATUS(tsg_model_sim_options(m, &o1));
@@ -120,6 +122,7 @@ static void load_one(const char *name, const uint8_t *data, size_t size) {
   tsg_sim_options o;
   FUZZ_ASSERT(FUZZ_STATUS(tsg_model_sim_options(m, &o)) == TSG_OK);
   fuzz_simulate(m, o);
+  fuzz_run(m, data, size);
   tsg_model_destroy(&m);
   FUZZ_ASSERT(m == NULL);
 }

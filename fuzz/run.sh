@@ -12,7 +12,8 @@
 #
 # Environment: FUZZ_TARGETS (default "fuzz_loader fuzz_builder"), FUZZ_BUILD (build-fuzz),
 # FUZZ_EXTRA (more libFuzzer flags), FUZZ_VALGRIND=1 (then replay the working corpora
-# under valgrind too, for reads of uninitialised memory).
+# under valgrind too, for reads of uninitialised memory), TMPDIR (the targets' scratch
+# directory; default /dev/shm if writable, else /tmp).
 # shellcheck disable=SC2034 # the per-target variables are read indirectly
 set -uo pipefail
 cd "$(dirname "$0")/.." || exit 2
@@ -44,6 +45,10 @@ cmake --build "$build" -j 2 --target $targets >"$build/build.log" 2>&1 || {
 # Leaks inside libfyaml (no frame pointers) show only their first frame; to see whole
 # stacks when replaying one, add fast_unwind_on_malloc=0 to ASAN_OPTIONS.
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+# the scratch directory of the targets (fuzz_common.h): in memory when /dev/shm is there,
+# since the loader's run path (fuzz_run.h) writes and fsyncs a run directory per input
+# (twice the inputs per second against an ext4 /tmp)
+if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 asan=detect_leaks=1:symbolize=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 asan_fuzz_loader=${ASAN_OPTIONS:-$asan}
