@@ -8,8 +8,11 @@
  *     with the clamp:               kg d − cg ż       the clamp engages ↔ releases
  *     with ground friction:         ‖vt‖ − v_s        regularised Coulomb: stick ↔ slip
  * (d = height − z the depth; the last two are +1 away from contact, so they only change
- * sign in contact or together with the contact switch). With a controller the rest
- * lengths are those of its last evaluation. */
+ * sign in contact or together with the contact switch). With a controller the string
+ * roots use its rest lengths at (t, y) itself, one call per evaluation of the event
+ * functions: with those of its last right-hand side (another time) g was not a function
+ * of (t, y), and a string slackened by its controller was found slack again and again at
+ * the restart point until max_steps (crawl's report, test_events.c). */
 #include <math.h>
 #include <nvector/nvector_serial.h>
 
@@ -44,10 +47,14 @@ int tsgi_event_roots(double t, N_Vector yv, double *g, void *data) {
   tsg_sim *s = data;
   const tsg_model *m = s->m;
   const double *y = N_VGetArrayPointer(yv);
-  (void)t;
   tsgi_expand(m, y, s->n, 0);
   tsgi_expand(m, y + m->nr, s->nd, 1);
-  const double *l0 = s->ctrl ? s->l0_ctrl : s->l0;
+  const double *l0 = s->l0;
+  if (s->ctrl && m->ns > 0) {
+    s->root_ctrl_calls++;
+    if (tsgi_sim_controller(s, t, s->n, s->nd, s->l0_root)) return -1;
+    l0 = s->l0_root;
+  }
   for (int k = 0; k < m->ns; k++) {
     double sv[3];
     v3_sub(s->n + 3 * m->s_node[2 * k + 1], s->n + 3 * m->s_node[2 * k], sv);

@@ -79,7 +79,7 @@ static void to_file_nodes(const tsg_model *m, const double *full, double *out) {
 }
 
 /* Actuated strings: rest lengths @p out from the user's controller at (t, n, nd). */
-static int run_controller(tsg_sim *s, double t, const double *n, const double *nd, double *out) {
+int tsgi_sim_controller(tsg_sim *s, double t, const double *n, const double *nd, double *out) {
   const tsg_model *m = s->m;
   to_file_nodes(m, n, s->fxyz);
   to_file_nodes(m, nd, s->fvel);
@@ -123,7 +123,7 @@ int tsgi_sim_rhs(double t, N_Vector yv, N_Vector ydv, void *data) {
   tsgi_expand(m, y + nr, s->nd, 1);
   memcpy(yd, y + nr, sizeof(double) * (size_t)nr);
   if (s->ctrl) {
-    int rc = run_controller(s, t, s->n, s->nd, s->l0_ctrl);
+    int rc = tsgi_sim_controller(s, t, s->n, s->nd, s->l0_ctrl);
     if (rc) return rc;
   }
   tsg_status st = tsgi_dyn_eval(s->dyn, t, s->n, s->nd, NULL, yd + nr);
@@ -476,7 +476,7 @@ void tsgi_sim_set_output(tsg_sim *s, double t) {
   tsgi_expand(m, y, s->n_out, 0);
   tsgi_expand(m, y + m->nr, s->nd_out, 1);
   memcpy(s->l0_out, s->l0, sizeof(double) * (size_t)m->ns);
-  if (s->ctrl && run_controller(s, t, s->n_out, s->nd_out, s->l0_out))
+  if (s->ctrl && tsgi_sim_controller(s, t, s->n_out, s->nd_out, s->l0_out))
     memcpy(s->l0_out, s->l0, sizeof(double) * (size_t)m->ns);
   int w;
   double e = tsgi_bar_drift(m, s->n_out, &w), ce = tsgi_constraint_drift(m, s->n_out);
@@ -498,8 +498,8 @@ void tsg_sim_destroy(tsg_sim **ps) {
   if (s->ctx) SUNContext_Free(&s->ctx);
   tsgi_dyn_destroy(&s->dyn);
   free(s->root_info);
-  double *arrays[] = {s->n,  s->nd,      s->ndd,    s->n_out, s->nd_out,
-                      s->l0, s->l0_ctrl, s->l0_out, s->fxyz,  s->fvel};
+  double *arrays[] = {s->n,       s->nd,     s->ndd,     s->n_out, s->nd_out, s->l0,
+                      s->l0_ctrl, s->l0_out, s->l0_root, s->fxyz,  s->fvel};
   for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++)
     free(arrays[k]);
   free(s);
@@ -512,7 +512,7 @@ static tsg_status alloc_arrays(tsg_sim *s) {
   double **full[] = {&s->n, &s->nd, &s->ndd, &s->n_out, &s->nd_out};
   for (size_t k = 0; k < sizeof full / sizeof full[0]; k++)
     if (!(*full[k] = calloc(nc, sizeof(double)))) return TSG_ERR_NOMEM;
-  double **str[] = {&s->l0, &s->l0_ctrl, &s->l0_out};
+  double **str[] = {&s->l0, &s->l0_ctrl, &s->l0_out, &s->l0_root};
   for (size_t k = 0; k < sizeof str / sizeof str[0]; k++) {
     if (!(*str[k] = malloc(sizeof(double) * ns))) return TSG_ERR_NOMEM;
     memcpy(*str[k], m->s_l0, sizeof(double) * (size_t)m->ns);

@@ -55,6 +55,8 @@ struct tsg_sim {
   double *l0;             /* rest lengths set (ns) */
   double *l0_ctrl;        /* rest lengths from the controller at the last evaluation */
   double *l0_out;         /* rest lengths in force at the output state */
+  double *l0_root;        /* the controller's rest lengths at the last event-function call */
+  long root_ctrl_calls;   /* controller calls made by the event functions */
   double *fxyz, *fvel;    /* file-node scratch for the controller */
   tsg_controller_fn ctrl;
   void *ctrl_user;
@@ -87,6 +89,9 @@ void tsgi_sim_fail(tsg_sim *s, const char *fmt, ...)
 #endif
     ;
 int tsgi_sim_rhs(double t, N_Vector yv, N_Vector ydv, void *data);
+/// The controller's rest lengths at (t, n, nd) into @p out (ns): 0, or its non-zero
+/// return (> 0 recoverable, < 0 stop; ctrl_status records it).
+int tsgi_sim_controller(tsg_sim *s, double t, const double *n, const double *nd, double *out);
 tsg_status tsgi_sim_check_step(tsg_sim *s, double t);
 void tsgi_sim_project(tsg_sim *s);
 void tsgi_sim_set_output(tsg_sim *s, double t);

@@ -357,7 +357,7 @@ static void controller_once_per_rhs(void) {
   CHECK_OK(tsg_sim_set_controller(s, ctrl_fn, &c));
   tsg_stats st0;
   tsg_sim_get_stats(s, &st0);
-  long c0 = c.calls;
+  long c0 = c.calls, r0 = s->root_ctrl_calls;
   const int rows = 50;
   for (int k = 1; k <= rows; k++)
     CHECK_OK(tsg_sim_advance(s, 0.2 * k / rows));
@@ -370,7 +370,9 @@ static void controller_once_per_rhs(void) {
   tsg_sim_get_stats(s, &st);
   MEASURE("controller calls", c.calls - c0);
   MEASURE("rhs evaluations", st.rhs_evals - st0.rhs_evals);
-  CHECK(c.calls - c0 == (st.rhs_evals - st0.rhs_evals) + rows);
+  MEASURE("... of them by the event functions", s->root_ctrl_calls - r0);
+  /* once per rhs, per output row and per evaluation of the event functions */
+  CHECK(c.calls - c0 == (st.rhs_evals - st0.rhs_evals) + rows + (s->root_ctrl_calls - r0));
   CHECK_OK(tsg_sim_get_rest_lengths(s, got));
   CHECK_NEAR(got[6], l0[6] * (1 + 1e-3 * 0.2), 1e-15);
   /* re-entry is refused, not recursed into */

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "forces/prism_model.h"
 #include "tsg_test.h"
 #include "tsgflow.h"
 
@@ -167,7 +168,43 @@ static void fehlberg78_refused(void) {
   tsg_model_destroy(&m);
 }
 
+/* A controller that lengthens a string until it goes slack (crawl's report): the slack
+ * root used the rest lengths of the controller's last right-hand side, not those at the
+ * root finder's (t, y), and was found again at every restart until max_steps (100,000
+ * steps, 99,982 events at t = 4.7 ms). Now the run finishes with a handful of events. */
+static double grow_l0;
+static int grow(double t, const double *x, const double *v, double *l0, void *u) {
+  (void)x, (void)v, (void)u;
+  l0[0] = grow_l0 * (1 + t); /* string 1 lengthens by 0.1 % per ms */
+  return 0;
+}
+
+static void controller_slackens_a_string(void) {
+  const tsg_method methods[] = {TSG_METHOD_DP45, TSG_METHOD_VERNER65, TSG_METHOD_BDF};
+  for (int i = 0; i < 3; i++) {
+    tsg_model *m = test_prism(0.0, 0.0);
+    CHECK_OK(tsg_model_finalize(m));
+    double l0[9];
+    tsg_model_get_rest_lengths(m, l0);
+    grow_l0 = l0[0];
+    tsg_sim_options o = tsg_default_sim_options();
+    o.method = methods[i];
+    o.t_end = 0.2, o.max_steps = 100000;
+    tsg_sim *s = NULL;
+    CHECK_OK(tsg_sim_create(m, &o, &s, NULL, 0));
+    CHECK_OK(tsg_sim_set_controller(s, grow, NULL));
+    CHECK_OK(tsg_sim_advance(s, 0.2));
+    tsg_stats st;
+    tsg_sim_get_stats(s, &st);
+    fprintf(stderr, "%s: %ld steps, %ld events\n", method_name(methods[i]), st.steps, st.events);
+    CHECK(tsg_sim_time(s) == 0.2 && st.events >= 1 && st.events < 100 && st.steps < 5000);
+    tsg_sim_destroy(&s);
+    tsg_model_destroy(&m);
+  }
+}
+
 int main(void) {
+  RUN(controller_slackens_a_string);
   RUN(every_method_every_tolerance);
   RUN(fehlberg78_refused);
   return TSG_TEST_DONE();
