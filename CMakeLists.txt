@@ -153,7 +153,9 @@ foreach(tgt tsgflow_hdf5 tsgflow_hdf5_builtin)
   target_link_libraries(${tgt} PUBLIC PkgConfig::HDF5)
 endforeach()
 set_target_properties(tsgflow_hdf5 PROPERTIES OUTPUT_NAME tsgflow-hdf5 PREFIX lib)
-target_link_options(tsgflow_hdf5 PRIVATE -Wl,--no-undefined) # HDF5 and libc, nothing of libtsgflow
+if(NOT TSG_SANITIZE) # HDF5 and libc, nothing of libtsgflow (a sanitizer's runtime may come later)
+  target_link_options(tsgflow_hdf5 PRIVATE -Wl,--no-undefined)
+endif()
 target_compile_definitions(tsgflow_hdf5_builtin PRIVATE TSGO_H5_BUILTIN)
 # the loader's reference is weak: make an archive holding these objects give them up
 target_link_options(tsgflow_hdf5_builtin INTERFACE -Wl,--undefined=tsgo_h5_builtin)

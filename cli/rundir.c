@@ -356,8 +356,8 @@ static int running_fill(FILE *f, void *ctx) {
   fprintf(f, ",\n  \"pid\": %ld,\n  \"started\": \"%s\",\n  \"version\": \"%s\"\n}\n",
           (long)getpid(), when, tsg_version());
   /* padded with blanks to SUMMARY_RESERVE bytes: room for the final summary in place */
-  for (long k = ftell(f); k >= 0 && k < SUMMARY_RESERVE - 1; k++)
-    fputc(' ', f);
+  long k = ftell(f);
+  if (k >= 0 && k < SUMMARY_RESERVE - 1) fprintf(f, "%*s", (int)(SUMMARY_RESERVE - 1 - k), "");
   fputc('\n', f);
   return ferror(f) ? -1 : 0;
 }
