@@ -112,7 +112,8 @@ typedef struct {
 
 /// A point mass (a payload) at a node (docs/physics.md "Point masses"). At a bar end it
 /// adds to that bar's mass matrix (the bar is then no longer uniform); at a joint of several
-/// bars it is carried by the joint. A node on no bar is not supported yet (refused).
+/// bars it is carried by the joint; on a node that is on no bar it makes a particle (three
+/// coordinates of its own, held by strings).
 typedef struct {
   int node;        ///< 1-based node number
   double mass;     ///< kg, > 0

@@ -64,12 +64,14 @@ struct tsgi_dyn {
   const double *l0; /* string rest lengths (the model's, or an actuated copy) */
   tsg_solver solver;
   int nb, nc, nr, np;
+  int nbody; /* bars, then particles (each particle a body of 3 coordinates) */
   double *inv_mb, *inv_mt, *mb12, *mA12; /* per bar: 1/mb, 1/(mb + mA), mb/12, mA/12 */
   double *b, *bd, *inv_l2, *omega;       /* geometry of the evaluation, per bar */
   int general;      /* per-bar mass matrices (bar_mass.h): point masses or a free surface */
   tsgi_bar_mass *M; /* general: each bar's mass at this evaluation */
   double *minv;     /* general: 1/a and g along the bar, the normal inverse p, q, s (5 per bar) */
   tsgi_wet *wet;    /* general: each bar's wetted segment */
+  double *pinv;     /* general: 1/(m + sphere added mass) of each particle */
   double *f, *tau, *fR, *Fr, *Fb, *acc, *fc, *tc; /* stage outputs */
   tsgi_power power;
   double rcond;
@@ -124,6 +126,7 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
   free(d->M);
   free(d->minv);
   free(d->wet);
+  free(d->pinv);
   free(d->bar_row_start);
   free(d->bar_rows);
   free(d->dn.ipiv);
@@ -159,19 +162,30 @@ static void blas_threads_once(void) {
   if (self) dlclose(self);
 }
 
-/* Rows of P touching each bar (CSR by bar). */
+/* Body of coordinate c: bar c/6, or particle j = (c − 6 nb)/3 as body nb + j. */
+static inline int body_of(const tsgi_dyn *d, int c) {
+  return c < 6 * d->nb ? c / 6 : d->nb + (c - 6 * d->nb) / 3;
+}
+
+/* First coordinate of body i. */
+static inline int body_base(const tsgi_dyn *d, int i) {
+  return i < d->nb ? 6 * i : 6 * d->nb + 3 * (i - d->nb);
+}
+
+/* Rows of P touching each body (CSR by body). */
 static tsg_status build_bar_rows(tsgi_dyn *d) {
   const tsg_model *m = d->m;
-  d->bar_row_start = calloc((size_t)d->nb + 1, sizeof(int));
+  d->bar_row_start = calloc((size_t)d->nbody + 1, sizeof(int));
   d->bar_rows = malloc(sizeof(int) * 2 * ((size_t)d->np + 1));
-  int *fill = calloc((size_t)d->nb + 1, sizeof(int));
+  int *fill = calloc((size_t)d->nbody + 1, sizeof(int));
   if (!d->bar_row_start || !d->bar_rows || !fill) {
     free(fill);
     return TSG_ERR_NOMEM;
   }
   for (int pass = 0; pass < 2; pass++) {
     for (int a = 0; a < d->np; a++) {
-      int ba = m->prow[a].plus / 6, bm = m->prow[a].minus >= 0 ? m->prow[a].minus / 6 : -1;
+      int ba = body_of(d, m->prow[a].plus);
+      int bm = m->prow[a].minus >= 0 ? body_of(d, m->prow[a].minus) : -1;
       if (pass == 0) {
         d->bar_row_start[ba + 1]++;
         if (bm >= 0 && bm != ba) d->bar_row_start[bm + 1]++;
@@ -181,7 +195,7 @@ static tsg_status build_bar_rows(tsgi_dyn *d) {
       }
     }
     if (pass == 0)
-      for (int i = 0; i < d->nb; i++)
+      for (int i = 0; i < d->nbody; i++)
         d->bar_row_start[i + 1] += d->bar_row_start[i];
   }
   free(fill);
@@ -193,7 +207,7 @@ static tsg_status build_bar_rows(tsgi_dyn *d) {
  * rows are gathered bar by bar, sorted in place (a handful per column), duplicates
  * dropped. */
 static tsg_status schur_pattern(const tsgi_dyn *d, int **Sp_out, int **Si_out) {
-  const int nb = d->nb, np = d->np;
+  const int nb = d->nbody, np = d->np; /* every body, bars and particles */
   const int *rs = d->bar_row_start, *rows = d->bar_rows;
   long npairs = 0;
   for (int i = 0; i < nb; i++)
@@ -238,9 +252,9 @@ static tsg_status schur_pattern(const tsgi_dyn *d, int **Sp_out, int **Si_out) {
   return TSG_OK;
 }
 
-/* Local coordinate (0..5) of coordinate c on bar i, or −1. */
-static int local_coord(int c, int i) {
-  return c >= 0 && c / 6 == i ? c - 6 * i : -1;
+/* Local coordinate (0..5 on a bar, 0..2 on a particle) of coordinate c on body i, or −1. */
+static int local_coord(const tsgi_dyn *d, int c, int i) {
+  return c >= 0 && body_of(d, c) == i ? c - body_base(d, i) : -1;
 }
 
 /* The terms of bar i's contribution to S (count only, with slot NULL). Entry (a, b) of S
@@ -253,8 +267,8 @@ static int bar_terms(const tsgi_dyn *d, int i, int *slot, unsigned char *code) {
     for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
       if (rows[p] > rows[s]) continue; /* the upper triangle: each pair once */
       const tsg_prow *ra = &d->m->prow[rows[p]], *rb = &d->m->prow[rows[s]];
-      const int la[2] = {local_coord(ra->plus, i), local_coord(ra->minus, i)};
-      const int lb[2] = {local_coord(rb->plus, i), local_coord(rb->minus, i)};
+      const int la[2] = {local_coord(d, ra->plus, i), local_coord(d, ra->minus, i)};
+      const int lb[2] = {local_coord(d, rb->plus, i), local_coord(d, rb->minus, i)};
       int where = slot ? tsgi_ldl_slot(d->sp.ldl, rows[p], rows[s]) : 0;
       for (int sa = 0; sa < 2; sa++)
         for (int sb = 0; sb < 2; sb++) {
@@ -276,12 +290,12 @@ static tsg_status split_terms(tsgi_dyn *d) {
   sparse_ws *w = &d->sp;
   const int nnz = tsgi_ldl_nnz(w->ldl);
   char *seen = calloc((size_t)nnz + 1, 1);
-  w->term_split = malloc(sizeof(int) * ((size_t)d->nb + 1));
+  w->term_split = malloc(sizeof(int) * ((size_t)d->nbody + 1));
   if (!seen || !w->term_split) {
     free(seen);
     return TSG_ERR_NOMEM;
   }
-  for (int i = 0; i < d->nb; i++) {
+  for (int i = 0; i < d->nbody; i++) {
     int lo = w->term_start[i], hi = w->term_start[i + 1], k = lo;
     for (int t = lo; t < hi; t++) {
       if (seen[w->term_slot[t]]) continue;
@@ -307,19 +321,19 @@ static tsg_status build_sparse(tsgi_dyn *d) {
   free(Si);
   if (st) return st;
   sparse_ws *w = &d->sp;
-  w->term_start = calloc((size_t)d->nb + 1, sizeof(int));
+  w->term_start = calloc((size_t)d->nbody + 1, sizeof(int));
   if (!w->term_start) return TSG_ERR_NOMEM;
   long nt = 0;
-  for (int i = 0; i < d->nb; i++) {
+  for (int i = 0; i < d->nbody; i++) {
     w->term_start[i] = (int)nt;
     nt += bar_terms(d, i, NULL, NULL);
     if (nt > 2147483647L) return TSG_ERR_TOO_LARGE;
   }
-  w->term_start[d->nb] = (int)nt;
+  w->term_start[d->nbody] = (int)nt;
   w->term_slot = malloc(sizeof(int) * (size_t)(nt + 1));
   w->term_code = malloc((size_t)nt + 1);
   if (!w->term_slot || !w->term_code) return TSG_ERR_NOMEM;
-  for (int i = 0; i < d->nb; i++)
+  for (int i = 0; i < d->nbody; i++)
     bar_terms(d, i, w->term_slot + w->term_start[i], w->term_code + w->term_start[i]);
   for (long t = 0; t < nt; t++)
     if (w->term_slot[t] < 0) return TSG_ERR_STATE; /* not in the pattern: cannot happen */
@@ -371,7 +385,8 @@ static tsg_status alloc_bars(tsgi_dyn *d) {
   d->M = calloc(nb, sizeof *d->M);
   d->minv = calloc(5 * nb, sizeof(double));
   d->wet = calloc(nb, sizeof *d->wet);
-  if (!d->M || !d->minv || !d->wet) return TSG_ERR_NOMEM;
+  d->pinv = calloc((size_t)d->m->npart + 1, sizeof(double));
+  if (!d->M || !d->minv || !d->wet || !d->pinv) return TSG_ERR_NOMEM;
   for (int i = 0; i < d->nb; i++)
     d->wet[i] = (tsgi_wet){1.0, 0.0, 1.0 / 12.0};
   return TSG_OK;
@@ -387,6 +402,7 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
   d->m = m;
   d->l0 = m->s_l0;
   d->nb = m->nb;
+  d->nbody = m->nb + m->npart;
   d->nc = m->ncoord;
   d->nr = m->nr;
   d->np = m->np;
@@ -501,6 +517,25 @@ static void bar_G_blocks_general(const tsgi_dyn *d, int i, double G[72]) {
     G[36 + k] = -G[k];
 }
 
+/* G of particle j: (1/m) I as the first block (a particle's local coordinates are 0..2). */
+static void particle_G_blocks(const tsgi_dyn *d, int j, double G[72]) {
+  memset(G, 0, 72 * sizeof(double));
+  for (int k = 0; k < 3; k++) {
+    G[4 * k] = d->pinv[j];
+    G[36 + 4 * k] = -d->pinv[j];
+  }
+}
+
+/* Accelerations of the particles: their nodal forces f (with the constraint forces when
+ * add is set, added to acc) over their mass. */
+static void particle_accel(tsgi_dyn *d, const double *f, int add) {
+  for (int j = 0; j < d->m->npart; j++) {
+    const int c = 6 * d->nb + 3 * j;
+    for (int k = 0; k < 3; k++)
+      d->acc[c + k] = (add ? d->acc[c + k] : 0.0) + d->pinv[j] * f[c + k];
+  }
+}
+
 /* Accelerations G f6 of bar i from the constraint nodal forces f6, added to acc6. */
 static void bar_accel_add_constraint(const tsgi_dyn *d, int i, const double *f6, double *acc6) {
   const double *b = d->b + 3 * i;
@@ -561,7 +596,8 @@ static void stage_fluid(tsgi_dyn *d, double t, const double *n, const double *nd
   if (d->general) tsgi_fluid_spheres(m, t, n, nd, d->f, &d->power);
 }
 
-/* General bars: each bar's mass at this evaluation (the wetted segments are known). */
+/* General bars: each bar's mass at this evaluation (the wetted segments are known), and
+ * each particle's. */
 static void stage_mass(tsgi_dyn *d, double t, const double *n) {
   const tsg_model *m = d->m;
   for (int i = 0; i < d->nb; i++) {
@@ -569,6 +605,10 @@ static void stage_mass(tsgi_dyn *d, double t, const double *n) {
     for (int e = 0; e < 2; e++)
       smA[e] = tsgi_fluid_sphere_added_mass(m, t, 2 * i + e, n + 6 * i + 3 * e);
     bar_mass_update(d, i, smA);
+  }
+  for (int j = 0; j < m->npart; j++) {
+    const int e = 2 * d->nb + j;
+    d->pinv[j] = 1.0 / (m->end_mass[e] + tsgi_fluid_sphere_added_mass(m, t, e, n + 3 * e));
   }
 }
 
@@ -600,6 +640,7 @@ static void stage_bar_rhs(tsgi_dyn *d) {
     v3_axpy(-il2, bxt, Fb); /* eq. 37 */
     bar_accel(d, i, Fr, Fb, d->acc + 6 * i);
   }
+  if (d->general) particle_accel(d, d->f, 0);
 }
 
 /* ---- dense solves ------------------------------------------------------------------- */
@@ -628,7 +669,7 @@ static void dense_constraint_columns(tsgi_dyn *d, int i, const double Dl[9]) {
     int a2 = d->bar_rows[p];
     const tsg_prow *row = &m->prow[a2];
     for (int side = 0; side < 2; side++) {
-      int lc = local_coord(side == 0 ? row->plus : row->minus, i);
+      int lc = local_coord(d, side == 0 ? row->plus : row->minus, i);
       if (lc < 0) continue;
       double sg = side == 0 ? 1.0 : -1.0;
       int e = lc / 3, k = lc % 3;
@@ -685,11 +726,33 @@ static void dense_assemble_general(tsgi_dyn *d, int i) {
   for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
     const tsg_prow *row = &m->prow[d->bar_rows[p]];
     for (int side = 0; side < 2; side++) {
-      int lc = local_coord(side == 0 ? row->plus : row->minus, i);
+      int lc = local_coord(d, side == 0 ? row->plus : row->minus, i);
       if (lc < 0) continue;
       for (int r = 0; r < 6; r++)
         d->dn.A[(size_t)(d->nr + d->bar_rows[p]) * nc + (size_t)(6 * i + r)] -=
             (side == 0 ? 1.0 : -1.0) * MG[6 * r + lc];
+    }
+  }
+}
+
+/* Particle j's columns of A and rows of φ: its mass m I, and D = I. */
+static void dense_assemble_particle(tsgi_dyn *d, int j) {
+  const tsg_model *m = d->m;
+  const size_t nc = (size_t)d->nc;
+  const int base = 6 * d->nb + 3 * j, body = d->nb + j;
+  const double mass = 1.0 / d->pinv[j];
+  for (int k = 0; k < 3; k++) {
+    d->dn.phi[base + k] = mass * d->acc[base + k];
+    int q = m->coord_class[base + k];
+    if (q >= 0) d->dn.A[(size_t)q * nc + (size_t)(base + k)] += m->class_w[q] * mass;
+  }
+  for (int p = d->bar_row_start[body]; p < d->bar_row_start[body + 1]; p++) {
+    const tsg_prow *row = &m->prow[d->bar_rows[p]];
+    for (int side = 0; side < 2; side++) {
+      int lc = local_coord(d, side == 0 ? row->plus : row->minus, body);
+      if (lc >= 0)
+        d->dn.A[(size_t)(d->nr + d->bar_rows[p]) * nc + (size_t)(base + lc)] -=
+            side == 0 ? 1.0 : -1.0;
     }
   }
 }
@@ -723,6 +786,8 @@ static void dense_assemble(tsgi_dyn *d) {
     dense_mass_columns(d, i, mi);
     dense_constraint_columns(d, i, Dl);
   }
+  for (int p = 0; p < m->npart; p++)
+    dense_assemble_particle(d, p);
 }
 
 /* x = A⁻¹ φ by LAPACK's expert driver (equilibration, condition estimate). */
@@ -788,9 +853,11 @@ static tsg_status solve_dense(tsgi_dyn *d, double *ndd, double *qdd) {
 static void schur_assemble(tsgi_dyn *d) {
   const sparse_ws *w = &d->sp;
   double *Sx = tsgi_ldl_values(w->ldl);
-  for (int i = 0; i < d->nb; i++) {
+  for (int i = 0; i < d->nbody; i++) {
     double G[72];
-    if (d->general)
+    if (i >= d->nb)
+      particle_G_blocks(d, i - d->nb, G);
+    else if (d->general)
       bar_G_blocks_general(d, i, G);
     else
       bar_G_blocks(d, i, G);
@@ -819,6 +886,7 @@ static tsg_status solve_sparse(tsgi_dyn *d, double *ndd, double *qdd) {
   }
   for (int i = 0; i < d->nb; i++)
     bar_accel_add_constraint(d, i, d->fc + 6 * i, d->acc + 6 * i);
+  particle_accel(d, d->fc, 1);
   if (ndd) memcpy(ndd, d->acc, sizeof(double) * (size_t)d->nc);
   if (qdd) tsgi_reduce(m, d->acc, qdd);
   return TSG_OK;
@@ -852,6 +920,10 @@ static void stage_added_mass_power(tsgi_dyn *d, const double *nd) {
   if (d->general) {
     for (int i = 0; i < d->nb; i++)
       p += general_added_mass_power(d, i, nd);
+    for (int j = 0; j < m->npart; j++) { /* a particle's sphere: −mS a·v */
+      const int c = 6 * d->nb + 3 * j;
+      p -= (1.0 / d->pinv[j] - m->end_mass[2 * d->nb + j]) * v3_dot(acc + c, nd + c);
+    }
     d->power.fluid += p;
     return;
   }

@@ -441,7 +441,7 @@ tsg_status tsgi_matrix_form_accel(const tsg_model *m, double t, const double *n,
                                   double *ndd) {
   if (!m || !n || !nd || !ndd) return TSG_ERR_ARG;
   if (!m->finalized) return TSG_ERR_STATE;
-  if (m->nb <= 0) return TSG_ERR_ARG;
+  if (m->nb <= 0 || m->general_mass) return TSG_ERR_ARG; /* the paper's uniform bars only */
   mf_work k = {.m = m, .nb = m->nb, .nn = 2 * m->nb, .ns = m->ns, .nf = m->nfric};
   if ((k.nc = mf_count_constraints(m)) < 0) return TSG_ERR_ARG;
   tsg_status st = mf_alloc(&k);

@@ -349,7 +349,7 @@ double tsgi_fluid_kinetic_energy(const tsg_model *m, double t, const double *n, 
     v3_cross(b, bd, w);
     e += 0.5 * m->mA[i] * (v3_dot(vn, vn) + il2 * v3_dot(w, w) / 12.0); /* ‖ω‖² l² = ‖b×ḃ‖²/l² */
   }
-  for (int k = 0; k < 2 * m->nb; k++) { /* the spheres of point masses */
+  for (int k = 0; k < m->nn; k++) { /* the spheres of point masses */
     double ms = tsgi_fluid_sphere_added_mass(m, t, k, n + 3 * k), u[3], v[3];
     if (ms == 0) continue;
     tsgi_fluid_velocity(&m->fluid, m->gravity, n + 3 * k, t, u, NULL);
@@ -412,7 +412,7 @@ double tsgi_fluid_sphere_added_mass(const tsg_model *m, double t, int e, const d
 void tsgi_fluid_spheres(const tsg_model *m, double t, const double *n, const double *nd, double *f,
                         tsgi_power *pw) {
   const tsg_fluid_def *fl = &m->fluid;
-  for (int e = 0; e < 2 * m->nb; e++) {
+  for (int e = 0; e < m->nn; e++) {
     const double *x = n + 3 * e, *xd = nd + 3 * e, V = wetted_sphere(m, t, e, x);
     if (V == 0) continue;
     const double d = m->end_sphere[e], rho = fl->density;

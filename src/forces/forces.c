@@ -112,7 +112,7 @@ void tsgi_potential_energy(const tsg_model *m, const double *l0, const double *n
     v3_add(n + 6 * i, n + 6 * i + 3, r);
     eg -= 0.5 * m->mb[i] * v3_dot(m->gravity, r);
   }
-  for (int e = 0; e < 2 * m->nb; e++)
+  for (int e = 0; e < m->nn; e++)
     if (m->end_mass[e] != 0) eg -= m->end_mass[e] * v3_dot(m->gravity, n + 3 * e);
   for (int l = 0; l < m->n_loads; l++) {
     int fn = m->load_node[l] - 1;
@@ -132,7 +132,7 @@ void tsgi_potential_energy(const tsg_model *m, const double *l0, const double *n
 double tsgi_ground_clearance(const tsg_model *m, const double *n) {
   if (!m->ground.enabled) return INFINITY;
   double z = INFINITY;
-  for (int e = 0; e < 2 * m->nb; e++)
+  for (int e = 0; e < m->nn; e++)
     z = fmin(z, n[3 * e + 2] - m->ground.height);
   return z;
 }

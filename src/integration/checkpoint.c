@@ -112,8 +112,8 @@ static void fp_model(const tsg_model *m, fp_list *l) {
   EMIT_D(l, "bars.mass", m->mb, m->nb);
   EMIT_D(l, "bars.diameter", m->dia, m->nb);
   EMIT_D(l, "bars.added_mass", m->mA, m->nb);
-  EMIT_D(l, "masses.at_bar_ends", m->end_mass, 2 * m->nb);
-  EMIT_D(l, "masses.sphere_diameter", m->end_sphere, 2 * m->nb);
+  EMIT_D(l, "masses.at_nodal_points", m->end_mass, m->nn);
+  EMIT_D(l, "masses.sphere_diameter", m->end_sphere, m->nn);
   EMIT_I(l, "strings.nodes", m->s_node, 2 * m->ns);
   EMIT_D(l, "strings.stiffness", m->s_k, m->ns);
   EMIT_D(l, "strings.damping", m->s_mu, m->ns);

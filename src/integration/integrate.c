@@ -917,6 +917,8 @@ tsg_status tsg_sim_get_energy(const tsg_sim *s, tsg_energy *e) {
     }
     ke += 0.5 * m->mb[i] * (v3_dot(rd, rd) + v3_dot(bd, bd) / 12.0);
   }
+  for (int p = 2 * m->nb; p < m->nn; p++) /* particles */
+    ke += 0.5 * m->end_mass[p] * v3_dot(s->nd_out + 3 * p, s->nd_out + 3 * p);
   memset(e, 0, sizeof *e);
   e->kinetic = ke;
   tsgi_potential_energy(m, s->l0_out, s->n_out, &e->strings, &e->gravity, &e->ground, &e->loads);
@@ -962,7 +964,7 @@ static tsg_status gather_state(tsg_sim *s, const double *xyz, const double *vel)
                     isfinite(xyz[k]) ? "the velocity" : "the position");
       return TSG_ERR_ARG;
     }
-  for (int e = 0; e < 2 * m->nb; e++) {
+  for (int e = 0; e < m->nn; e++) {
     int f = m->end_file_node[e];
     memcpy(s->n + 3 * e, xyz + 3 * f, 3 * sizeof(double));
     if (vel)

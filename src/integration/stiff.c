@@ -63,15 +63,27 @@ void tsgi_stiff_destroy(tsgi_stiff **pk) {
   *pk = NULL;
 }
 
-/* Bars each bar's accelerations depend on (itself, string neighbours, friction partners),
- * CSR over bars; sorted and without repeats. */
+/* Bodies: bar i is body i (6 coordinates from 6i), particle j body nb + j (3 coordinates
+ * from 6 nb + 3j; model_impl.h). */
+static int node_body(const tsg_model *m, int e) {
+  return e < 2 * m->nb ? e / 2 : m->nb + (e - 2 * m->nb);
+}
+static int coord_body(const tsg_model *m, int c) {
+  return c < 6 * m->nb ? c / 6 : m->nb + (c - 6 * m->nb) / 3;
+}
+static int body_base(const tsg_model *m, int i) {
+  return i < m->nb ? 6 * i : 6 * m->nb + 3 * (i - m->nb);
+}
+
+/* Bodies each body's accelerations depend on (itself, string neighbours, friction
+ * partners), CSR over bodies; sorted and without repeats. */
 static tsg_status bar_neighbours(const tsg_model *m, int **pstart, int **plist) {
-  const int nb = m->nb;
+  const int nb = m->nb + m->npart;
   int *cnt = calloc((size_t)nb + 1, sizeof(int));
   if (!cnt) return TSG_ERR_NOMEM;
   for (int s = 0; s < m->ns; s++) {
-    cnt[m->s_node[2 * s] / 2]++;
-    cnt[m->s_node[2 * s + 1] / 2]++;
+    cnt[node_body(m, m->s_node[2 * s])]++;
+    cnt[node_body(m, m->s_node[2 * s + 1])]++;
   }
   for (int f = 0; f < m->nfric; f++)
     if (m->fric[f].bar_b >= 0) cnt[m->fric[f].bar_a]++, cnt[m->fric[f].bar_b]++;
@@ -93,7 +105,7 @@ static tsg_status bar_neighbours(const tsg_model *m, int **pstart, int **plist) 
   }
 #define PUT(a, b) (list[start[a] + cnt[a]++] = (b))
   for (int s = 0; s < m->ns; s++) {
-    int a = m->s_node[2 * s] / 2, b = m->s_node[2 * s + 1] / 2;
+    int a = node_body(m, m->s_node[2 * s]), b = node_body(m, m->s_node[2 * s + 1]);
     PUT(a, b);
     PUT(b, a);
   }
@@ -121,11 +133,11 @@ static int column_rows(const tsg_model *m, const int *nstart, const int *nlist, 
                        int *out) {
   int cnt = 0;
   for (int p = m->class_start[j]; p < m->class_start[j + 1]; p++) {
-    int bar = m->class_coords[p] / 6;
+    int bar = coord_body(m, m->class_coords[p]);
     for (int q = nstart[bar]; q < nstart[bar + 1]; q++) {
-      int nbar = nlist[q];
-      for (int lc = 0; lc < 6; lc++) {
-        int r = m->coord_class[6 * nbar + lc];
+      int nbar = nlist[q], base = body_base(m, nbar), nlc = nbar < m->nb ? 6 : 3;
+      for (int lc = 0; lc < nlc; lc++) {
+        int r = m->coord_class[base + lc];
         if (r < 0 || mark[r] == j) continue;
         mark[r] = j;
         if (out) out[cnt] = r;
@@ -416,7 +428,8 @@ static double node_mass(const tsg_model *m, int end) {
   int fixed = 1;
   for (int p = m->fnode_start[f]; p < m->fnode_start[f + 1]; p++) {
     int e = m->fnode_ends[p];
-    mass += 0.25 * (m->mb[e / 2] + m->mA[e / 2]) + (m->end_mass ? m->end_mass[e] : 0.0);
+    if (e < 2 * m->nb) mass += 0.25 * (m->mb[e / 2] + m->mA[e / 2]);
+    mass += m->end_mass[e];
     for (int c = 0; c < 3; c++)
       if (m->coord_class[3 * e + c] >= 0) fixed = 0;
   }

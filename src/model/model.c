@@ -343,8 +343,8 @@ static tsg_status check_node_ref(tsg_model *m, tsg_item_kind kind, int idx, cons
   return TSG_OK;
 }
 
-/* Point masses (issue #10 §5): each on a node that is on a bar (on[node] set). */
-static tsg_status check_masses(tsg_model *m, const char *on) {
+/* Point masses (issue #10 §5); a node on no bar with a mass is a particle (on[node] = 2). */
+static tsg_status check_masses(tsg_model *m, char *on) {
   for (int i = 0; i < m->n_masses; i++) {
     const tsg_mass_def *pm = &m->masses[i];
     if (pm->node < 1 || pm->node > m->n_nodes)
@@ -358,11 +358,7 @@ static tsg_status check_masses(tsg_model *m, const char *on) {
     if (!isfinite(pm->diameter) || pm->diameter < 0)
       return tsgi_model_fail(m, TSG_ITEM_MASS, i, "diameter",
                              "mass %d: diameter must be >= 0 m, got %g", i + 1, pm->diameter);
-    if (!on[pm->node])
-      return tsgi_model_fail(m, TSG_ITEM_MASS, i, "node",
-                             "mass %d: node %d is on no bar; a payload held by strings only (a "
-                             "particle) is not supported in this version: put it at a bar end",
-                             i + 1, pm->node);
+    if (!on[pm->node]) on[pm->node] = 2;
   }
   return TSG_OK;
 }
@@ -481,7 +477,9 @@ static tsg_status validate_items(tsg_model *m) {
     if (st) return st;
     if (bad)
       return tsgi_model_fail(m, TSG_ITEM_NODE, bad - 1, "",
-                             "node %d is on no bar (every node must be the end of a bar)", bad);
+                             "node %d is on no bar and has no mass (every node must be the end "
+                             "of a bar, or a particle with a mass under masses:)",
+                             bad);
   }
   for (int i = 0; i < m->n_strings; i++) {
     const tsg_string_def *s = &m->strings[i];
@@ -672,9 +670,37 @@ static void place_masses(tsg_model *m) {
 }
 
 /* Build bar-end nodes, strings, P rows, coordinate classes. */
+/* Particles: file nodes on no bar (validate_items let through only those with a mass). */
+static int count_particles(const tsg_model *m, char *on_bar) {
+  for (int i = 0; i < m->n_bars; i++)
+    on_bar[m->bars[i].nodes[0] - 1] = on_bar[m->bars[i].nodes[1] - 1] = 1;
+  int np = 0;
+  for (int f = 0; f < m->n_nodes; f++)
+    np += !on_bar[f];
+  return np;
+}
+
+/* Nodal point e = 2 nb + j of the j-th particle: its file node, position and velocity. */
+static void place_particles(tsg_model *m, const char *on_bar) {
+  int e = 2 * m->nb;
+  for (int f = 0; f < m->n_nodes; f++) {
+    if (on_bar[f]) continue;
+    m->end_file_node[e] = f;
+    memcpy(m->n0 + 3 * e, m->node_xyz + 3 * f, 3 * sizeof(double));
+    memcpy(m->v0 + 3 * e, m->node_vel + 3 * f, 3 * sizeof(double));
+    m->fnode_start[f + 1]++;
+    e++;
+  }
+}
+
 static tsg_status build_derived(tsg_model *m) {
-  const int nb = m->n_bars, nn = 2 * nb, nc = 6 * nb, NF = m->n_nodes;
+  char *on_bar = calloc((size_t)m->n_nodes + 1, 1);
+  if (!on_bar) return TSG_ERR_NOMEM;
+  const int nb = m->n_bars, npart = count_particles(m, on_bar), nn = 2 * nb + npart;
+  const int nc = 3 * nn, NF = m->n_nodes;
   m->nb = nb;
+  m->nn = nn;
+  m->npart = npart;
   m->ncoord = nc;
   m->L = malloc(sizeof(double) * (size_t)nb);
   m->mb = malloc(sizeof(double) * (size_t)nb);
@@ -689,8 +715,12 @@ static tsg_status build_derived(tsg_model *m) {
   m->v0 = malloc(sizeof(double) * (size_t)nc);
   m->w = calloc((size_t)nc, sizeof(double));
   if (!m->L || !m->mb || !m->dia || !m->mA || !m->end_mass || !m->end_sphere || !m->end_file_node ||
-      !m->fnode_start || !m->fnode_ends || !m->n0 || !m->v0 || !m->w)
+      !m->fnode_start || !m->fnode_ends || !m->n0 || !m->v0 || !m->w) {
+    free(on_bar);
     return TSG_ERR_NOMEM;
+  }
+  place_particles(m, on_bar);
+  free(on_bar);
   for (int i = 0; i < nb; i++) {
     const tsg_bar_def *b = &m->bars[i];
     for (int e = 0; e < 2; e++) {
@@ -765,6 +795,9 @@ static tsg_status build_derived(tsg_model *m) {
     for (int e = 0; e < 2; e++)
       for (int k = 0; k < 3; k++)
         m->w[6 * i + 3 * e + k] += (0.5 * m->mb[i] + m->end_mass[2 * i + e]) * m->gravity[k];
+  for (int e = 2 * nb; e < nn; e++) /* particles */
+    for (int k = 0; k < 3; k++)
+      m->w[3 * e + k] += m->end_mass[e] * m->gravity[k];
   for (int l = 0; l < m->n_loads; l++) {
     int f = m->load_node[l] - 1, s0 = m->fnode_start[f], s1 = m->fnode_start[f + 1];
     for (int p = s0; p < s1; p++)
@@ -805,6 +838,13 @@ static tsg_status build_derived(tsg_model *m) {
   for (int i = 0; i < m->n_cons && !st; i++) {
     const tsg_constraint_def *c = &m->cons[i];
     int a = m->fnode_ends[m->fnode_start[c->nodes[0] - 1]];
+    int b_any = c->kind == TSG_PIN ? m->fnode_ends[m->fnode_start[c->nodes[1] - 1]] : a;
+    if (c->friction > 0 && (a >= 2 * nb || b_any >= 2 * nb)) {
+      st = tsgi_model_fail(m, TSG_ITEM_CONSTRAINT, i, "friction",
+                           "constraint %d: joint friction acts on bars; node %d is a particle",
+                           i + 1, a >= 2 * nb ? c->nodes[0] : c->nodes[1]);
+      break;
+    }
     if (c->kind == TSG_PIN) {
       int b = m->fnode_ends[m->fnode_start[c->nodes[1] - 1]];
       for (int k = 0; k < 3 && !st; k++) {
@@ -943,7 +983,7 @@ tsg_status tsg_model_get_info(const tsg_model *m, tsg_model_info *info) {
   info->constraints = m->n_cons;
   info->bar_end_nodes = 2 * m->nb;
   info->constraint_rows = m->np;
-  info->dof = 5 * m->nb - m->np;
+  info->dof = 5 * m->nb + 3 * m->npart - m->np;
   info->coordinates = m->nr;
   return TSG_OK;
 }

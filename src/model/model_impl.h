@@ -4,6 +4,8 @@
  * be shared by several bars (class-k). Internally, as in the paper, every node is the
  * end of exactly one bar: bar i owns bar-end nodes 2i (its base, n1) and 2i+1 (n2), so
  * the full coordinate vector n has 6·nb entries and bar i's coordinates are n[6i..6i+5].
+ * A node on no bar that carries a point mass is a particle: nodal point 2 nb + j, with
+ * coordinates n[6 nb + 3j..+2] after the bars' (nn = 2 nb + npart points, 3 nn coordinates).
  * A file node on k bars becomes k bar-end nodes joined by k−1 pins.
  *
  * All constraints of the format (fix a node, fix some coordinates of a node, pin two
@@ -66,13 +68,15 @@ struct tsg_model {
   /* ---- derived by tsg_model_finalize ---- */
   int finalized;
   int nb;             /* bars */
-  int ncoord;         /* 6 nb */
+  int ncoord;         /* 3 nn */
+  int nn;             /* nodal points: the 2 nb bar ends, then one per particle */
+  int npart;          /* particles: nodes on no bar with a point mass (nn = 2 nb + npart) */
   double *L;          /* nominal bar lengths */
   double *mb;         /* bar masses */
   double *dia;        /* bar diameters */
   double *mA;         /* added masses (0 without fluid) */
-  double *end_mass;   /* 2 nb: point mass at each bar-end node (kg, 0: none) */
-  double *end_sphere; /* 2 nb: diameter of its sphere in a fluid (m, 0: none) */
+  double *end_mass;   /* nn: point mass at each nodal point (kg, 0: none; a particle's mass) */
+  double *end_sphere; /* nn: diameter of its sphere in a fluid (m, 0: none) */
   int general_mass;   /* some bar is not uniform or not wholly wetted (bar_mass.h) */
   int *end_file_node; /* 2 nb: file node (0-based) of each bar-end node */
   int *fnode_start;   /* n_nodes+1: CSR of bar-end nodes per file node */

@@ -110,7 +110,7 @@ int tsgo_member_id(const tsgo_rows *r, int qi, int k) {
 /* Bar-end coordinates and velocities from the file nodes (shared ends are equal). */
 static void bar_ends(tsgo_rows *r) {
   const tsg_model *m = r->m;
-  for (int e = 0; e < 2 * m->nb; e++) {
+  for (int e = 0; e < m->nn; e++) {
     int f = m->end_file_node[e];
     memcpy(r->n + 3 * e, r->xyz + 3 * f, 3 * sizeof(double));
     memcpy(r->nd + 3 * e, r->vel + 3 * f, 3 * sizeof(double));

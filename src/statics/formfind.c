@@ -51,7 +51,7 @@ typedef struct {
 } joints;
 
 static int make_joints(const tsg_model *m, joints *J) {
-  const int ne = 2 * m->nb;
+  const int ne = m->nn;
   J->joint = malloc(sizeof(int) * ((size_t)ne + 1));
   int *map = malloc(sizeof(int) * ((size_t)m->nr + (size_t)ne + 1));
   if (!J->joint || !map) {

@@ -30,7 +30,7 @@ void tsgs_member_ends(const tsg_model *m, int j, int *a, int *b) {
 
 void tsgs_full_from_nodes(const tsg_model *m, const double *xyz, double *n) {
   if (!xyz) xyz = m->node_xyz;
-  for (int e = 0; e < 2 * m->nb; e++)
+  for (int e = 0; e < m->nn; e++)
     memcpy(n + 3 * e, xyz + 3 * m->end_file_node[e], 3 * sizeof(double));
 }
 
@@ -109,7 +109,7 @@ int tsgs_rank(const double *sv, int n, double tol) {
 
 /* Rigid motions of all bar ends: 3 translations and 3 rotations about the centroid. */
 static void rigid_full(const tsg_model *m, const double *n, double *Uf) {
-  const int nc = m->ncoord, ne = 2 * m->nb;
+  const int nc = m->ncoord, ne = m->nn;
   double c[3] = {0, 0, 0};
   for (int e = 0; e < ne; e++)
     v3_axpy(1.0 / ne, n + 3 * e, c);
@@ -154,7 +154,7 @@ int tsgs_rigid_modes(const tsg_model *m, const double *n, double *R) {
     int info = tsgs_svd(nfix, 6, Fx, svf, 'N', NULL, 'A', VT);
     if (info) goto done;
     double scale = 1.0;
-    for (int e = 0; e < 2 * m->nb; e++)
+    for (int e = 0; e < m->nn; e++)
       scale = fmax(scale, v3_norm(n + 3 * e));
     int rk = 0;
     for (int i = 0; i < (nfix < 6 ? nfix : 6); i++)
@@ -239,6 +239,7 @@ void tsgs_external_forces(const tsg_model *m, const double *n, int fluid, double
       for (int k = 0; k < 6; k++)
         f[6 * i + k] += f6[k];
     }
+  if (fluid && m->fluid.enabled) tsgi_fluid_spheres(m, 0.0, n, zero, f, NULL);
   free(zero);
   free(l0);
 }

@@ -22,6 +22,7 @@
 #include "core/vec3.h"
 #include "dynamics/bar_mass.h"
 #include "dynamics/linearize.h"
+#include "fluid/fluid.h"
 #include "statics/statics_impl.h"
 
 tsg_modes_options tsg_default_modes_options(void) {
@@ -139,6 +140,9 @@ static double mass_dot(const tsg_model *m, const double *n, const double *phi, c
     v3_bar_mass_mul(b, il2, m->mb[i], mA, g2, mp2);
     s += v3_dot(p1, mp1) + v3_dot(p2, mp2);
   }
+  for (int e = 2 * m->nb; e < m->nn; e++) /* particles, with their spheres' added mass */
+    s += (m->end_mass[e] + (fluid ? tsgi_fluid_sphere_added_mass(m, 0.0, e, n + 3 * e) : 0.0)) *
+         v3_dot(phi + 3 * e, psi + 3 * e);
   return s;
 }
 

@@ -5,6 +5,7 @@
 
 #include "tsg_test.h"
 #include "tsgflow.h"
+#include "tsgflow_statics.h"
 
 static tsg_model *load_text(const char *text) {
   tsg_model *m = NULL;
@@ -118,6 +119,136 @@ static void test_free_bar_centre_of_mass(void) {
   tsg_model_destroy(&m);
 }
 
+/* A particle (a node on no bar, with a mass) hung by a string of stiffness k from the fixed
+ * end of a bar standing upright: it settles m g/k below the string's rest length and bobs with the
+ * period 2π√(m/k) (started 4 cm from there, less than the static stretch: the string stays taut),
+ * whatever the solver; its energy is kept. */
+static const char *hung_particle = "format: tsgflow/1\n"
+                                   "nodes: [[0, 0, 0], [0, 0, 1], [0, 0, -1.1]]\n"
+                                   "bars: [{nodes: [1, 2], mass: 1, diameter: 0.02}]\n"
+                                   "strings: [{nodes: [1, 3], stiffness: 400, rest_length: 1}]\n"
+                                   "masses: [{node: 3, mass: 2.5}]\n"
+                                   "constraints: [{fix: 1}, {fix: 2, axes: [x, y]}]\n"
+                                   "gravity: [0, 0, -9.81]\n";
+
+static double particle_period(const char *solver, double *centre, double *energy_change) {
+  char text[1024];
+  snprintf(text, sizeof text, "%ssimulation: {t_end: 10, rtol: 1e-10, atol: 1e-12, solver: %s}\n",
+           hung_particle, solver);
+  tsg_model *m = load_text(text);
+  CHECK(m != NULL);
+  if (!m) return 0;
+  tsg_sim_options o;
+  tsg_model_sim_options(m, &o);
+  tsg_sim *s = NULL;
+  char err[256];
+  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  const double zeq = -1.0 - 2.5 * 9.81 / 400;
+  double x[9], prev = 0, tprev = 0, tfirst = 0, tlast = 0, zmin = 1e9, zmax = -1e9;
+  int nz = 0;
+  tsg_energy e0, e1;
+  tsg_sim_get_energy(s, &e0);
+  for (int k = 1; k <= 10000 && s; k++) {
+    double t = k * 1e-3;
+    CHECK_OK(tsg_sim_advance(s, t));
+    tsg_sim_get_state(s, x, NULL);
+    double y = x[8] - zeq;
+    zmin = fmin(zmin, y), zmax = fmax(zmax, y);
+    if (k > 1 && prev < 0 && y >= 0) {
+      double tc = tprev + (t - tprev) * (-prev) / (y - prev);
+      if (nz++ == 0) tfirst = tc;
+      tlast = tc;
+    }
+    prev = y, tprev = t;
+  }
+  tsg_sim_get_energy(s, &e1);
+  *centre = 0.5 * (zmin + zmax);
+  *energy_change = e1.total - e0.total;
+  tsg_sim_destroy(&s);
+  tsg_model_destroy(&m);
+  return (tlast - tfirst) / (nz - 1);
+}
+
+static void test_particle_on_a_string(void) {
+  const char *solvers[] = {"sparse", "lu", "pi"};
+  const double T0 = 2 * 3.14159265358979 * sqrt(2.5 / 400);
+  for (int k = 0; k < 3; k++) {
+    double centre = 1, de = 1, T = particle_period(solvers[k], &centre, &de);
+    MEASURE("particle on a string: period (s)", T);
+    MEASURE("analytic 2 pi sqrt(m/k) (s)", T0);
+    MEASURE("oscillation centre - (l0 + m g/k) (m)", centre);
+    MEASURE("energy change (J)", de);
+    CHECK_REL(T, T0, 1e-6);
+    CHECK_NEAR(centre, 0.0, 1e-7);
+    CHECK_NEAR(de, 0.0, 1e-7);
+  }
+}
+
+/* The same by statics: equilibrium m g/k below the rest length, one mode at √(k/m)/2π
+ * along the string (the two swinging ones at √(g/l)/2π with l the string's length). */
+static void test_particle_statics(void) {
+  tsg_model *m = load_text(hung_particle);
+  CHECK(m != NULL);
+  if (!m) return;
+  tsg_modes_options o = tsg_default_modes_options();
+  tsg_modes_result r;
+  char err[256] = "";
+  tsg_status st = tsg_modes(m, &o, &r, err, sizeof err);
+  CHECK_OK(st);
+  if (st) fprintf(stderr, "%s\n", err);
+  if (!st) {
+    const double stretch = 2.5 * 9.81 / 400, l = 1.0 + stretch, PI = 3.14159265358979;
+    MEASURE("statics: particle z + l0 + m g/k (m)", r.xyz[8] + l);
+    CHECK_NEAR(r.xyz[8], -l, 1e-9);
+    CHECK(r.count == 3);
+    if (r.count == 3) {
+      MEASURE("statics: pendulum modes (Hz)", r.modes[0].frequency_hz);
+      MEASURE("statics: bobbing mode (Hz)", r.modes[2].frequency_hz);
+      CHECK_REL(r.modes[0].frequency_hz, sqrt(9.81 / l) / (2 * PI), 1e-6);
+      CHECK_REL(r.modes[1].frequency_hz, sqrt(9.81 / l) / (2 * PI), 1e-6);
+      CHECK_REL(r.modes[2].frequency_hz, sqrt(400 / 2.5) / (2 * PI), 1e-6);
+    }
+    tsg_modes_result_free(&r);
+  }
+  tsg_model_destroy(&m);
+}
+
+/* A buoy (a particle with a sphere) moored under water by a string to a fixed bar: the
+ * string holds its net buoyancy (ρ V − m) g, so it stretches by that over k (string damping
+ * settles it; the anchor bar hangs below node 1, its other end held in x and y). */
+static void test_moored_buoy(void) {
+  const double d = 0.4, mass = 10, rho = 1000, k = 2000, PI = 3.14159265358979;
+  const double V = PI * d * d * d / 6, net = (rho * V - mass) * 9.81;
+  char text[1024];
+  snprintf(text, sizeof text,
+           "format: tsgflow/1\n"
+           "nodes: [[0, 0, -10], [0, 0, -11], [0, 0, -8]]\n"
+           "bars: [{nodes: [1, 2], mass: 1, diameter: 0.02}]\n"
+           "strings: [{nodes: [1, 3], stiffness: %g, rest_length: 2, damping: 50}]\n"
+           "masses: [{node: 3, mass: %g, diameter: %g}]\n"
+           "constraints: [{fix: 1}, {fix: 2, axes: [x, y]}]\n"
+           "gravity: [0, 0, -9.81]\n"
+           "fluid: {density: %g, buoyancy: true}\n"
+           "simulation: {t_end: 30, rtol: 1e-10, atol: 1e-12}\n",
+           k, mass, d, rho);
+  tsg_model *m = load_text(text);
+  CHECK(m != NULL);
+  if (!m) return;
+  tsg_sim_options o;
+  tsg_model_sim_options(m, &o);
+  tsg_sim *s = NULL;
+  char err[256];
+  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  CHECK_OK(tsg_sim_advance(s, 30));
+  double x[9];
+  tsg_sim_get_state(s, x, NULL);
+  MEASURE("moored buoy: stretch (m)", x[8] + 8);
+  MEASURE("analytic (rho V - m) g/k (m)", net / k);
+  CHECK_REL(x[8] + 8, net / k, 1e-6);
+  tsg_sim_destroy(&s);
+  tsg_model_destroy(&m);
+}
+
 static void expect_refused(const char *text, const char *field, const char *what) {
   tsg_model *m = NULL;
   char err[512] = "";
@@ -133,8 +264,7 @@ static void test_refusals(void) {
   const char *base = "format: tsgflow/1\nnodes: [[0, 0, 0], [1, 0, 0], [0, 0, 1]]\n"
                      "bars: [{nodes: [1, 2], mass: 1, diameter: 0.02}]\n";
   char text[512];
-  snprintf(text, sizeof text, "%smasses: [{node: 3, mass: 1}]\n", base);
-  expect_refused(text, "node", "node 3 is on no bar");
+  expect_refused(base, "", "node 3 is on no bar and has no mass");
   snprintf(text, sizeof text, "%smasses: [{node: 1, mass: -1}]\n", base);
   expect_refused(text, "mass", "mass must be a positive number");
   snprintf(text, sizeof text, "%smasses: [{node: 4, mass: 1}]\n", base);
@@ -146,6 +276,9 @@ static void test_refusals(void) {
 int main(void) {
   RUN(test_compound_pendulum);
   RUN(test_free_bar_centre_of_mass);
+  RUN(test_particle_on_a_string);
+  RUN(test_particle_statics);
+  RUN(test_moored_buoy);
   RUN(test_refusals);
   return TSG_TEST_DONE();
 }
