@@ -27,10 +27,12 @@ static void print_summary(const char *path, const tsg_model *m) {
   tsg_model_get_fluid(m, &fl);
   tsg_model_get_ground(m, &gr);
   tsg_model_get_gravity(m, g);
-  int shared = info.bar_end_nodes - info.nodes;
+  int shared = info.bar_end_nodes - (info.nodes - info.particles);
   printf("%s: valid tsgflow/1 model\n", path);
-  printf("  nodes        %d (%d bar ends%s)\n", info.nodes, info.bar_end_nodes,
+  printf("  nodes        %d (%d bar ends%s", info.nodes, info.bar_end_nodes,
          shared ? ", shared nodes make it class-k" : ", class-1");
+  if (info.particles) printf("; %d particles", info.particles);
+  printf(")\n");
   printf("  bars         %d\n", info.bars);
   printf("  strings      %d\n", info.strings);
   printf("  constraints  %d given, %d rows of P (%d from shared nodes)\n", info.constraints,
@@ -66,7 +68,7 @@ static void print_tensions(const tsg_model *m, int ns, const double *t, const do
 static int print_rest_forces(const char *path, const tsg_model *m, int all) {
   tsg_model_info info;
   tsg_model_get_info(m, &info);
-  const size_t ns = (size_t)info.strings + 1, nb = (size_t)info.bars + 1;
+  const size_t ns = (size_t)info.strings + 1, nb = (size_t)(info.bars + info.particles) + 1;
   double *t = malloc(sizeof(double) * ns), *l0 = malloc(sizeof(double) * ns);
   double *res = malloc(sizeof(double) * nb), *acc = malloc(sizeof(double) * nb);
   tsg_status st = t && l0 && res && acc ? tsg_model_get_rest_lengths(m, l0) : TSG_ERR_NOMEM;
@@ -87,13 +89,14 @@ static int print_rest_forces(const char *path, const tsg_model *m, int all) {
   } else {
     double amax = 0, fmax_ = 0;
     int worst = 0;
-    for (int i = 0; i < info.bars; i++) {
+    for (int i = 0; i < info.bars + info.particles; i++) {
       if (res[i] > fmax_) fmax_ = res[i], worst = i;
       amax = fmax(amax, acc[i]);
     }
-    printf("  equilibrium  residual %.3g N (largest at bar %d), max acceleration %.3g m/s^2"
+    printf("  equilibrium  residual %.3g N (largest at %s %d), max acceleration %.3g m/s^2"
            " at rest\n",
-           fmax_, worst + 1, amax);
+           fmax_, worst < info.bars ? "bar" : "particle",
+           worst < info.bars ? worst + 1 : worst - info.bars + 1, amax);
     double scale = 1.0; /* statics hint (H7): far from equilibrium relative to the tensions */
     for (int s = 0; s < info.strings; s++)
       scale = fmax(scale, t[s]);

@@ -394,6 +394,7 @@ typedef struct {
   int constraint_rows; ///< rows of P, including the pins that join shared nodes
   int dof;             ///< degrees of freedom = 5 × bars − constraint rows
   int coordinates;     ///< reduced coordinates nc = 6 × bars − constraint rows
+  int particles;       ///< nodes on no bar with a point mass (3 coordinates each)
 } tsg_model_info;
 /// Sizes of a finalised model.
 TSG_API tsg_status tsg_model_get_info(const tsg_model *model, tsg_model_info *info);
@@ -442,8 +443,9 @@ TSG_API tsg_status tsg_model_get_bar_properties(const tsg_model *model, double *
 /// t = 0): the tension of each string (N, >= 0; one per string) and, per bar, the largest
 /// unbalanced generalised force at its two ends after the constraint forces (N; the bar's
 /// mass matrix, eq. 66 with the added mass, times the accelerations at rest) and the
-/// largest acceleration of its ends (m/s²). Zero residuals mean static equilibrium. Any
-/// array may be NULL.
+/// largest acceleration of its ends (m/s²), then the same for each particle (m a, a): the
+/// two arrays have bars + particles entries (tsg_model_info). Zero residuals mean static
+/// equilibrium. Any array may be NULL.
 /// @return TSG_OK; TSG_ERR_ARG if @p model is NULL; TSG_ERR_STATE if it is not finalised;
 /// TSG_ERR_SINGULAR if the constrained equations are singular (constraints redundant
 /// with the bar lengths); TSG_ERR_NOMEM.

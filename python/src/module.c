@@ -64,9 +64,10 @@ static PyObject *model_topology(pytsg_model *self, PyObject *unused) {
 static PyObject *model_info(pytsg_model *self, PyObject *unused) {
   (void)unused;
   const tsg_model_info *i = &self->info;
-  return Py_BuildValue("{s:i,s:i,s:i,s:i,s:i,s:i,s:i}", "nodes", i->nodes, "bars", i->bars,
+  return Py_BuildValue("{s:i,s:i,s:i,s:i,s:i,s:i,s:i,s:i}", "nodes", i->nodes, "bars", i->bars,
                        "strings", i->strings, "constraints", i->constraints, "constraint_rows",
-                       i->constraint_rows, "dof", i->dof, "coordinates", i->coordinates);
+                       i->constraint_rows, "dof", i->dof, "coordinates", i->coordinates,
+                       "particles", i->particles);
 }
 
 /* The model's simulation block: a dict of t_end, output_dt, method, rtol, atol. */

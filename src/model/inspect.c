@@ -94,6 +94,12 @@ tsg_status tsg_model_rest_forces(const tsg_model *model, double *tension, double
     if (bar_residual) bar_residual[i] = bar_end_force(model, i, a);
     if (bar_acceleration) bar_acceleration[i] = fmax(v3_norm(a), v3_norm(a + 3));
   }
+  for (int j = 0; !st && j < model->npart; j++) { /* particles after the bars */
+    const int e = 2 * model->nb + j;
+    const double a = v3_norm(acc + 3 * e);
+    if (bar_residual) bar_residual[model->nb + j] = model->end_mass[e] * a;
+    if (bar_acceleration) bar_acceleration[model->nb + j] = a;
+  }
   tsgi_dyn_destroy(&d);
   free(zero);
   free(acc);

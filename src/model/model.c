@@ -984,6 +984,7 @@ tsg_status tsg_model_get_info(const tsg_model *m, tsg_model_info *info) {
   info->bar_end_nodes = 2 * m->nb;
   info->constraint_rows = m->np;
   info->dof = 5 * m->nb + 3 * m->npart - m->np;
+  info->particles = m->npart;
   info->coordinates = m->nr;
   return TSG_OK;
 }

@@ -88,12 +88,13 @@ static void write_file(const char *path, const char *data, size_t len) {
 
 static const struct {
   const char *file;
-  tsg_model_info info; /* nodes, bars, strings, constraints, bar ends, rows, dof, coords */
+  tsg_model_info info; /* nodes, bars, strings, constraints, bar ends, rows, dof, coords,
+                          particles */
 } example_sizes[] = {
-    {"double-pendulum.yaml", {3, 2, 0, 1, 4, 6, 4, 6}},
-    {"features.yaml", {6, 3, 4, 3, 6, 8, 7, 10}},
-    {"prism.yaml", {6, 3, 9, 3, 6, 9, 6, 9}},
-    {"single-bar.yaml", {2, 1, 0, 0, 2, 0, 5, 6}},
+    {"double-pendulum.yaml", {3, 2, 0, 1, 4, 6, 4, 6, 0}},
+    {"features.yaml", {6, 3, 4, 3, 6, 8, 7, 10, 0}},
+    {"prism.yaml", {6, 3, 9, 3, 6, 9, 6, 9, 0}},
+    {"single-bar.yaml", {2, 1, 0, 0, 2, 0, 5, 6, 0}},
 };
 
 static void test_examples_load(void) {
