@@ -123,16 +123,28 @@ static void cut_back(tsgo_csv *c, int s) {
   if (ftruncate(fileno(f), c->good[s]) == 0) (void)lseek(fileno(f), c->good[s], SEEK_SET);
 }
 
+/* ",%.17g" per value, through tsgo_g17 (printf's conversion costs ten times more), in
+   blocks of 4 KiB */
 static void put_values(FILE *f, const double *v, int count) {
-  for (int k = 0; k < count; k++)
-    tsgo_fprintf(f, ",%.17g", v[k]);
+  char buf[4096];
+  size_t n = 0;
+  for (int k = 0; k < count; k++) {
+    if (n > sizeof buf - TSGO_G17_MAX - 1) {
+      fwrite(buf, 1, n, f);
+      n = 0;
+    }
+    buf[n++] = ',';
+    n += (size_t)tsgo_g17(buf + n, v[k]);
+  }
+  if (n) fwrite(buf, 1, n, f);
 }
 
 tsg_status tsgo_csv_write(tsgo_csv *c, const tsgo_rows *r, char *err, size_t n) {
   for (int s = 0; s < NFILES; s++) {
     FILE *f = c->f[s];
     if (!f) continue;
-    tsgo_fprintf(f, "%.17g", r->t);
+    char t[TSGO_G17_MAX];
+    fwrite(t, 1, (size_t)tsgo_g17(t, r->t), f);
     if (s == 0) {
       put_values(f, r->val[0], r->count[0]);
       put_values(f, r->val[1], r->count[1]);

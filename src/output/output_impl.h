@@ -25,6 +25,11 @@ typedef struct {
  * caller's locale. Returns the count written, < 0 on failure. */
 int tsgo_fprintf(FILE *f, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* printf("%.17g", x) into @p out (TSGO_G17_MAX bytes), '.' whatever the locale, without
+ * printf for most numbers (src/output/g17.c). Returns the length. */
+#define TSGO_G17_MAX 32
+int tsgo_g17(char *out, double x);
+
 extern const tsgo_quantity tsgo_quantities[TSGO_NQ];
 extern const char *const tsgo_energy_names[TSGO_NENERGY];
 
