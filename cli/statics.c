@@ -484,8 +484,8 @@ static int modes_figures(const char *dir, const tsg_model *m, const tsg_modes_re
       for (int i = 0; i < 3 * N; i++)
         xyz[(size_t)f * 3 * (size_t)N + (size_t)i] =
             r->xyz[i] + amp * cos(2 * 3.14159265358979 * times[f] / T) * md->shape[i];
-    tsg_structure_views v = {N,  3, times, xyz, info.bars, bn, info.strings,
-                             sn, 0, 0,     0,   {0, 0, 0}, 0,  0};
+    tsg_structure_views v = {N, 3,         times, xyz, info.bars, bn, info.strings, sn, 0, 0,
+                             0, {0, 0, 0}, 0,     0,   0,         0};
     char title[160], err[512];
     snprintf(title, sizeof title, "mode %d: %.5g Hz, damping ratio %.2g, amplitude %.2g m", k + 1,
              md->frequency_hz, md->damping_ratio, amp);

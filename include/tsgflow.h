@@ -433,6 +433,9 @@ TSG_API tsg_status tsg_model_get_ground(const tsg_model *model, tsg_ground_def *
 /// The fluid as set (disabled if none).
 /// @return TSG_OK; TSG_ERR_ARG if a pointer is NULL.
 TSG_API tsg_status tsg_model_get_fluid(const tsg_model *model, tsg_fluid_def *out);
+/// z (m) of the model's free surface above the point @p xyz at time @p t: the still-water
+/// level, plus the wave elevation under flow wave; NAN if the model has no free surface.
+TSG_API double tsg_model_surface_z(const tsg_model *model, const double xyz[3], double t);
 /// Per bar of a finalised model: the nominal length (m, from the initial geometry), the
 /// mass mb (kg) and the added mass mA = ca ρ π (d/2)² l (kg, eq. 36; 0 without fluid,
 /// docs/physics.md). Each array holds one double per bar; any may be NULL.

@@ -149,6 +149,8 @@ typedef struct {
   int has_flow;            ///< nonzero: draw the fluid velocity as an arrow
   double flow[3];          ///< fluid velocity, m/s
   int width, height;       ///< pixels; 0: 1800 × 600
+  int has_surface;         ///< nonzero: draw the still-water level of a free surface
+  double surface_z;        ///< m
 } tsg_structure_views;
 
 /// Time-lapse 3D views: bars thick black, strings thin red, ground grey, flow blue.

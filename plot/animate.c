@@ -55,6 +55,21 @@ static void draw_member(const tsg_results *r, int k, const int *nodes, char view
   plline(2, u, v);
 }
 
+/* A free surface in the side views: z = Z + η(x, t) sampled across the frame, in blue. */
+static void draw_surface(const tsg_model *m, double t, char view, const double lim[4]) {
+  double p[3] = {0, 0, 0};
+  if (view != 'x' && view != 'y') return;
+  if (!isfinite(tsg_model_surface_z(m, p, t))) return;
+  enum { NS = 97 };
+  PLFLT u[NS], v[NS];
+  for (int i = 0; i < NS; i++) {
+    u[i] = lim[0] + (lim[1] - lim[0]) * i / (NS - 1);
+    p[view == 'y' ? 0 : 1] = u[i];
+    v[i] = tsg_model_surface_z(m, p, t);
+  }
+  plcol0(9), plwidth(2), plline(NS, u, v);
+}
+
 static void draw_frame(const tsg_model *m, const tsg_results *r, int k, char view,
                        const double lim[4], double tmax) {
   tsg_model_info info;
@@ -70,6 +85,7 @@ static void draw_frame(const tsg_model *m, const tsg_results *r, int k, char vie
     PLFLT u[2] = {lim[0], lim[1]}, v[2] = {g.height, g.height};
     plcol0(3), plwidth(2), plline(2, u, v);
   }
+  draw_surface(m, r->t[k], view, lim);
   for (int s = 0; s < info.strings; s++) {
     tsg_string_def sd;
     tsg_model_get_string(m, s, &sd);

@@ -755,6 +755,40 @@ static void draw_ground(const view3d *b, double z) {
   }
 }
 
+/* The still-water level of a free surface: the outline of the plane z across the box and a
+ * few lines along it, in the flow's blue. */
+static void draw_surface(const view3d *b, double z) {
+  plcol0(COL_FLOW);
+  plwidth(1.5);
+  const double c[4][3] = {{b->lo[0], b->lo[1], z},
+                          {b->hi[0], b->lo[1], z},
+                          {b->hi[0], b->hi[1], z},
+                          {b->lo[0], b->hi[1], z}};
+  for (int i = 0; i < 4; i++)
+    segment3(c[i], c[(i + 1) % 4]);
+  plwidth(0.8);
+  for (int i = 1; i < 4; i++) {
+    const double fy = b->lo[1] + (b->hi[1] - b->lo[1]) * i / 4;
+    double a[3] = {b->lo[0], fy, z}, e[3] = {b->hi[0], fy, z};
+    segment3(a, e);
+  }
+  plwidth(1.0);
+}
+
+/* Nodes on no bar (particles: payloads held by strings) as filled dots. */
+static void draw_particles(const tsg_structure_views *v, const double *xyz) {
+  for (int i = 0; i < v->n_nodes; i++) {
+    int on_bar = 0;
+    for (int k = 0; k < 2 * v->n_bars && !on_bar; k++)
+      on_bar = v->bar_nodes[k] == i + 1;
+    if (on_bar || !finite3p(xyz + 3 * i)) continue;
+    PLFLT x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+    plssym(0.0, 1.6);
+    plpoin3(1, &x, &y, &z, 17);
+    plssym(0.0, 1.0);
+  }
+}
+
 /* The fluid velocity: an arrow across the top of the box, its value written above. */
 static void draw_flow(const view3d *b, const double u[3], const char *text, double label_dy) {
   const double speed = v3_norm(u);
@@ -868,6 +902,8 @@ tsg_status tsg_plot_structure_3d(const char *path, const char *title, const tsg_
     plw3d(b.bx, b.by, b.bz, b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2], VIEW_ALT,
           VIEW_AZ);
     if (b.ground) draw_ground(&b, v->ground_z);
+    if (v->has_surface && v->surface_z >= b.lo[2] && v->surface_z <= b.hi[2])
+      draw_surface(&b, v->surface_z);
     plcol0(COL_INK);
     plwidth(AXIS_WIDTH);
     plschr(0.0, 0.75);
@@ -892,6 +928,7 @@ tsg_status tsg_plot_structure_3d(const char *path, const char *title, const tsg_
       const double *c = xyz + 3 * (v->bar_nodes[2 * i + 1] - 1);
       if (finite3p(a) && finite3p(c)) segment3(a, c);
     }
+    draw_particles(v, xyz);
     plwidth(1.0);
     if (f == 0 && v->n_nodes <= 40) {
       /* node numbers in the first view, to find the nodes of the other figures */
@@ -927,10 +964,13 @@ tsg_status tsg_plot_structure_3d(const char *path, const char *title, const tsg_
   if (v->has_ground && !b.ground)
     tsg_snprintf(ground_entry, sizeof ground_entry, "ground at z = %.3g m (below the view)",
                  v->ground_z);
-  const char *texts[4] = {"bar", "string", ground_entry, flow_entry};
-  const int shown[4] = {1, 1, v->has_ground, v->has_flow};
+  char surface_entry[96] = "";
+  if (v->has_surface)
+    tsg_snprintf(surface_entry, sizeof surface_entry, "still water at z = %.3g m", v->surface_z);
+  const char *texts[5] = {"bar", "string", ground_entry, flow_entry, surface_entry};
+  const int shown[5] = {1, 1, v->has_ground, v->has_flow, v->has_surface};
   double total = 0;
-  for (int k = 0; k < 4; k++)
+  for (int k = 0; k < 5; k++)
     if (shown[k]) total += (CH(2.0) + text_px(texts[k], 0.9) + CH(1.7)) / width;
   double x = 0.5 * (1.0 - total + CH(1.7) / width);
   const double y = CH(1.17) / height;
@@ -941,6 +981,7 @@ tsg_status tsg_plot_structure_3d(const char *path, const char *title, const tsg_
     x = key_entry(x, y, b.ground ? COL_GROUND : COL_GREY, 1.0, b.ground ? 1 : 2, texts[2], width,
                   height);
   if (shown[3]) x = key_entry(x, y, COL_FLOW, 3.0, still ? 2 : 0, texts[3], width, height);
+  if (shown[4]) x = key_entry(x, y, COL_FLOW, 1.5, 0, texts[4], width, height);
   plschr(0.0, 1.0);
   return session_end(&s, path, err, err_size);
 }

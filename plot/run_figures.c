@@ -487,6 +487,8 @@ static tsg_status draw_timelapse(const tsg_run_plot *req, tsg_run_plot_result *r
   v.has_ground = ground.enabled;
   v.ground_z = ground.height;
   v.has_flow = fluid.enabled;
+  v.has_surface = fluid.enabled && fluid.has_surface;
+  v.surface_z = fluid.surface;
   memcpy(v.flow, fluid.velocity, sizeof v.flow);
   snprintf(title, sizeof title, "Time-lapse: %s", req->label ? req->label : "run");
   st = tsg_plot_structure_3d(path, title, &v, err, err_size);

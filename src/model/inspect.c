@@ -6,6 +6,7 @@
 #include "core/vec3.h"
 #include "dynamics/bar_mass.h"
 #include "dynamics/dynamics.h"
+#include "fluid/fluid.h"
 #include "model/model_impl.h"
 
 tsg_status tsg_model_get_bar(const tsg_model *model, int index, tsg_bar_def *out) {
@@ -104,4 +105,9 @@ tsg_status tsg_model_rest_forces(const tsg_model *model, double *tension, double
   free(zero);
   free(acc);
   return st;
+}
+
+double tsg_model_surface_z(const tsg_model *model, const double xyz[3], double t) {
+  if (!model || !xyz || !model->fluid.enabled || !model->fluid.has_surface) return NAN;
+  return tsgi_fluid_surface_z(&model->fluid, model->gravity, xyz, t);
 }
