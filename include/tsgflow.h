@@ -619,9 +619,10 @@ TSG_API tsg_status tsg_sim_get_constraint_forces(tsg_sim *sim, double *tc, int *
 /// string, prefilled with those set by tsg_sim_set_rest_lengths() or the model's) from
 /// time @p t (s) and the state of the model's nodes (@p xyz in m, @p vel in m/s, 3 ×
 /// nodes each); @p user is the pointer given to tsg_sim_set_controller() (the
-/// controller's own state). It is called exactly once per right-hand-side evaluation
-/// and once per output state (by tsg_sim_advance(), so that the getters report the
-/// lengths in force there); the getters never call it. Adaptive methods evaluate it at
+/// controller's own state). It is called once per right-hand-side evaluation, once per
+/// evaluation of the event functions (the string slack roots at the root finder's time
+/// and state) and once per output state (by tsg_sim_advance(), so that the getters report
+/// the lengths in force there); the getters never call it. Adaptive methods evaluate it at
 /// trial states, so it should be a smooth function of its arguments. It must not call
 /// its own simulation (such calls return TSG_ERR_STATE). Work done by actuation is not
 /// in the energy audit. Return 0 for ok, > 0 for a recoverable failure (bdf retries with
