@@ -72,6 +72,7 @@ struct tsgi_dyn {
   double *minv;     /* general: 1/a and g along the bar, the normal inverse p, q, s (5 per bar) */
   tsgi_wet *wet;    /* general: each bar's wetted segment */
   double *pinv;     /* general: 1/(m + sphere added mass) of each particle */
+  unsigned char *fixed_bar; /* bars whose six coordinates are all fixed (a pile, an anchor) */
   double *f, *tau, *fR, *Fr, *Fb, *acc, *fc, *tc; /* stage outputs */
   tsgi_power power;
   double rcond;
@@ -127,6 +128,7 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
   free(d->minv);
   free(d->wet);
   free(d->pinv);
+  free(d->fixed_bar);
   free(d->bar_row_start);
   free(d->bar_rows);
   free(d->dn.ipiv);
@@ -380,6 +382,13 @@ static tsg_status alloc_bars(tsgi_dyn *d) {
     d->mb12[i] = d->m->mb[i] / 12.0;
     d->mA12[i] = d->m->mA[i] / 12.0;
   }
+  if (!(d->fixed_bar = calloc(nb, 1))) return TSG_ERR_NOMEM;
+  for (int i = 0; i < d->nb; i++) {
+    int free_coords = 0;
+    for (int k = 0; k < 6; k++)
+      free_coords += d->m->coord_class[6 * i + k] >= 0;
+    d->fixed_bar[i] = free_coords == 0;
+  }
   d->general = d->m->general_mass;
   if (!d->general) return TSG_OK;
   d->M = calloc(nb, sizeof *d->M);
@@ -449,6 +458,29 @@ static void bar_accel(const tsgi_dyn *d, int i, const double *Fr, const double *
 /* G = M⁻¹ D of bar i as its four 3×3 blocks (n1 n1, n1 n2, n2 n1, n2 n2; row-major, 36
  * values) followed by their negatives: with bb = b bᵀ/l², h = I − bb, a = 1/(mb + mA),
  * c = 1/mb, G_same = c bb + 4 a h and G_other = c bb − 2 a h. */
+/* A bar with all six coordinates fixed: its six fixing rows and its length constraint are
+ * redundant, and G (which moves no end apart along the bar) would make S singular. Such a
+ * bar does not move whatever G is, so it takes the unconstrained M⁻¹ instead: G plus, along
+ * the bar, the nodal inverse of [[a, g], [g, c]] less its constrained part (1/a)[[1, 1],
+ * [1, 1]]. Its reactions then split the axial load by the bar's mass (the split is
+ * statically indeterminate). */
+static void fixed_bar_compliance(const tsgi_dyn *d, int i, double G[72]) {
+  const double *b = d->b + 3 * i, il2 = d->inv_l2[i];
+  double a = d->m->mb[i], g = 0, c = a / 12.0;
+  if (d->general) a = d->M[i].ax.a, g = d->M[i].ax.g, c = d->M[i].ax.c;
+  const double det = a * c - g * g, q = 0.25 * a;
+  const double d11 = (q + g + c) / det - 1 / a, d12 = -(q - c) / det - 1 / a;
+  const double d22 = (q - g + c) / det - 1 / a;
+  for (int r = 0; r < 3; r++)
+    for (int k = 0; k < 3; k++) {
+      double bb = b[r] * b[k] * il2;
+      G[3 * r + k] += d11 * bb;
+      G[9 + 3 * r + k] += d12 * bb;
+      G[18 + 3 * r + k] += d12 * bb;
+      G[27 + 3 * r + k] += d22 * bb;
+    }
+}
+
 static void bar_G_blocks(const tsgi_dyn *d, int i, double G[72]) {
   const double *b = d->b + 3 * i;
   const double il2 = d->inv_l2[i], a = d->inv_mt[i], c = d->inv_mb[i];
@@ -459,6 +491,7 @@ static void bar_G_blocks(const tsgi_dyn *d, int i, double G[72]) {
       G[3 * r + k] = G[3 * k + r] = G[27 + 3 * r + k] = G[27 + 3 * k + r] = same;
       G[9 + 3 * r + k] = G[9 + 3 * k + r] = G[18 + 3 * r + k] = G[18 + 3 * k + r] = other;
     }
+  if (d->fixed_bar[i]) fixed_bar_compliance(d, i, G);
   for (int k = 0; k < 36; k++)
     G[36 + k] = -G[k];
 }
@@ -513,6 +546,7 @@ static void bar_G_blocks_general(const tsgi_dyn *d, int i, double G[72]) {
           c * bb + g12 * h;
       G[27 + 3 * r + k] = G[27 + 3 * k + r] = c * bb + g22 * h;
     }
+  if (d->fixed_bar[i]) fixed_bar_compliance(d, i, G);
   for (int k = 0; k < 36; k++)
     G[36 + k] = -G[k];
 }
@@ -697,6 +731,10 @@ static void dense_general_blocks(const tsgi_dyn *d, int i, double Mn[36], double
   bar_G_blocks_general(d, i, G);
   for (int r = 0; r < 6; r++)
     for (int c = 0; c < 6; c++) {
+      if (d->fixed_bar[i]) { /* G = M⁻¹ (fixed_bar_compliance) */
+        MG[6 * r + c] = r == c;
+        continue;
+      }
       double sum = 0;
       for (int j = 0; j < 6; j++)
         sum += Mn[6 * r + j] * G[9 * (2 * (j / 3) + c / 3) + 3 * (j % 3) + c % 3];
@@ -784,6 +822,7 @@ static void dense_assemble(tsgi_dyn *d) {
         d->dn.phi[6 * i + 3 * e + r] = s;
       }
     dense_mass_columns(d, i, mi);
+    if (d->fixed_bar[i]) memset(Dl, 0, sizeof Dl); /* D = I: see fixed_bar_compliance */
     dense_constraint_columns(d, i, Dl);
   }
   for (int p = 0; p < m->npart; p++)

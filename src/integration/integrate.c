@@ -585,7 +585,8 @@ static tsg_status initial_state(tsg_sim *s) {
   if (st == TSG_ERR_SINGULAR)
     snprintf(s->err, sizeof s->err,
              "the constrained equations of motion are singular at t = 0: the constraints "
-             "are redundant with the bar lengths (e.g. both ends of a bar fixed)");
+             "are redundant with the bar lengths (e.g. one end of a bar fixed and the other held "
+             "along the bar)");
   return st;
 }
 

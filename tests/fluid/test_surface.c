@@ -147,6 +147,54 @@ static void test_pile(void) {
   }
 }
 
+/* The same pile as a model with both ends fixed (its six fixings and its length are
+ * redundant; a fully fixed bar is allowed): the constraint forces hold the wave's
+ * inertia force, and their moment about the foot is the overturning moment. With every
+ * solver. */
+static void test_pile_reactions(void) {
+  const double d = 0.5, hp = 8.0, H = 1.0, Tw = 5.0, g = 9.81, rho = 1025, PI2 = 2 * PI;
+  const char *solvers[] = {"sparse", "lu", "pi"};
+  for (int sv = 0; sv < 3; sv++) {
+    char text[1024];
+    snprintf(text, sizeof text,
+             "format: tsgflow/1\n"
+             "nodes: [[0, 0, %g], [0, 0, 2]]\n"
+             "bars: [{nodes: [1, 2], mass: 100, diameter: %g}]\n"
+             "constraints: [{fix: 1}, {fix: 2}]\n"
+             "gravity: [0, 0, -%g]\n"
+             "fluid: {density: %g, surface: 0, flow: wave, wave: {height: %g, period: %g},\n"
+             "        coefficients: {pressure: 0, tangential: 0}}\n"
+             "simulation: {t_end: 4, solver: %s}\n",
+             -hp, d, g, rho, H, Tw, solvers[sv]);
+    tsg_model *m = load_text(text);
+    CHECK(m != NULL);
+    if (!m) return;
+    tsg_sim_options o;
+    tsg_model_sim_options(m, &o);
+    tsg_sim *s = NULL;
+    char err[256];
+    CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+    CHECK_OK(tsg_sim_advance(s, 0.75 * Tw));
+    double tc[6];
+    int n = 0;
+    CHECK_OK(tsg_sim_get_constraint_forces(s, tc, &n));
+    CHECK(n == 6);
+    const double w = PI2 / Tw, k = w * w / g, a = H / 2, A = PI * d * d / 4;
+    const double c = rho * A * 2 * a * w * w, F = c * (1 - exp(-k * hp)) / k;
+    const double M = c * (hp / k - (1 - exp(-k * hp)) / (k * k));
+    const double Fx = -(tc[0] + tc[3]), My = -(hp + 2) * tc[3]; /* reactions at the ends */
+    MEASURE("pile from its reactions: force (N)", Fx);
+    MEASURE("pile from its reactions: moment about the foot (N m)", My);
+    CHECK_REL(Fx, F, 0.01);
+    CHECK_REL(My, M, 0.01);
+    /* vertical: weight less the buoyancy of the wetted 8 m (and the axial Froude-Krylov
+       force, zero at this phase: a_z ∝ cos = 0) */
+    CHECK_REL(-(tc[2] + tc[5]), -100 * g + rho * g * A * hp, 1e-6);
+    tsg_sim_destroy(&s);
+    tsg_model_destroy(&m);
+  }
+}
+
 /* Above the surface there is no fluid: a bar wholly in the air gets no force, and the
  * buoyancy of a bar that is half wetted is half the full one, at the wetted centroid. */
 static void test_dry_and_half(void) {
@@ -215,6 +263,7 @@ int main(void) {
   RUN(test_heave_statics);
   RUN(test_hinged_bar);
   RUN(test_pile);
+  RUN(test_pile_reactions);
   RUN(test_dry_and_half);
   return TSG_TEST_DONE();
 }
