@@ -76,6 +76,14 @@ if [ -x "$BIN/proc_time" ] && [ -x "$BUILD/tsgflow" ]; then
   set -- -- true /bin/true -- version "$BUILD/tsgflow" --version \
     -- run_1ms "$BUILD/tsgflow" run "$MODEL" --t-end 0.001 -o "$PD/a" --quiet --no-progress \
     -- ex1_tsgflow "$BUILD/tsgflow" run "$MODEL" --rtol "$RT" --atol "$AT" -o "$PD/b" --quiet --no-progress
+  # the same 1 ms run into a directory in memory: without the file system's cost of the run
+  # directory's safety (temporary files, renames, fsync; docs/benchmarks.md §4)
+  SHM=""
+  if [ -d /dev/shm ] && [ -w /dev/shm ]; then
+    SHM=$(mktemp -d /dev/shm/tsgflow-bench.XXXXXX)
+    set -- "$@" -- run_1ms_tmpfs "$BUILD/tsgflow" run "$MODEL" --t-end 0.001 -o "$SHM/a" --quiet --no-progress
+  fi
+  NLIBS=$(ldd "$BUILD/tsgflow" 2>/dev/null | grep -c '=>' || true)
   MJH=""
   if [ -x "$BIN/mujoco_run" ] && [ -x "$BIN/mujoco_compare" ]; then
     MJH=$(echo "$MJ" | awk -F'|' '/Ex\. 1 in water/ { w = 1 }
@@ -85,7 +93,7 @@ if [ -x "$BIN/proc_time" ] && [ -x "$BUILD/tsgflow" ]; then
     set -- "$@" -- ex1_mujoco "$BIN/mujoco_run" "$PD/ex1.xml" 5 0.01 "$PD/mj.csv"
   fi
   PROC=$("$BIN/proc_time" --rounds "$([ "$QUICK" = 1 ] && echo 5 || echo 31)" --csv "$@")
-  rm -rf "$PD"
+  rm -rf "$PD" ${SHM:+"$SHM"}
 fi
 
 # ---- the table ---------------------------------------------------------------------------
@@ -166,7 +174,10 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
               printf "\nMuJoCo / tsgflow, whole process: %.2f× (wall median), %.2f× (CPU median).\n",
                 w["ex1_mujoco"] / w["ex1_tsgflow"], c["ex1_mujoco"] / c["ex1_tsgflow"]
             printf "Start-up of a run above the spawn floor (run_1ms - true, CPU median): %.2f ms; of tsgflow --version: %.2f ms.\n",
-              c["run_1ms"] - c["true"], c["version"] - c["true"] }'
+              c["run_1ms"] - c["true"], c["version"] - c["true"]
+            if ("run_1ms_tmpfs" in c)
+              printf "The same run into a directory on tmpfs: %.2f ms above the spawn floor.\n", c["run_1ms_tmpfs"] - c["true"] }'
+    echo "Shared objects loaded by \`tsgflow\` at start (ldd, the loader and the vDSO excluded): ${NLIBS:-n/a}."
   fi
   echo
   echo "Total benchmark time: $(($(date +%s) - start)) s."
