@@ -37,8 +37,9 @@ static void print_summary(const char *path, const tsg_model *m) {
   printf("  strings      %d\n", info.strings);
   printf("  constraints  %d given, %d rows of P (%d from shared nodes)\n", info.constraints,
          info.constraint_rows, 3 * shared);
-  printf("  dof          %d (5 per bar minus constraint rows); %d reduced coordinates\n", info.dof,
-         info.coordinates);
+  printf("  dof          %d (5 per bar, 3 per particle, minus constraint rows); %d reduced "
+         "coordinates\n",
+         info.dof, info.coordinates);
   printf("  fluid        %s\n", fl.enabled ? "on" : "none (vacuum)");
   if (fl.enabled)
     printf("               density %g kg/m^3, viscosity %g Pa*s, velocity [%g, %g, %g] m/s\n",

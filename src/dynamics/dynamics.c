@@ -616,8 +616,8 @@ static void stage_fluid(tsgi_dyn *d, double t, const double *n, const double *nd
       r[k] = 0.5 * (n[6 * i + k] + n[6 * i + 3 + k]);
       rd[k] = 0.5 * (nd[6 * i + k] + nd[6 * i + 3 + k]);
     }
-    tsgi_fluid_bar_in in = {d->b + 3 * i, d->bd + 3 * i, r,         rd,       om,
-                            d->inv_l2[i], m->L[i],       m->dia[i], m->mA[i], NULL};
+    tsgi_fluid_bar_in in = {d->b + 3 * i, d->bd + 3 * i, r,        rd,   om,  d->inv_l2[i],
+                            m->L[i],      m->dia[i],     m->mA[i], NULL, NULL};
     if (d->general && m->fluid.has_surface) {
       tsgi_fluid_wet(&m->fluid, m->gravity, t, r, d->b + 3 * i, d->wet + i);
       in.wet = d->wet + i;

@@ -360,7 +360,8 @@ static void mf_fluid(mf_work *k, double t) {
     get_col(k->R, nb, i, r);
     get_col(k->Rd, nb, i, rd);
     get_col(k->Th, nb, i, om);
-    tsgi_fluid_bar_in in = {b, bd, r, rd, om, 1.0 / k->l2[i], m->L[i], m->dia[i], m->mA[i], NULL};
+    tsgi_fluid_bar_in in = {b,       bd,        r,        rd,   om,  1.0 / k->l2[i],
+                            m->L[i], m->dia[i], m->mA[i], NULL, NULL};
     tsgi_fluid_bar(&m->fluid, m->gravity, t, &in, fr, tr);
     for (int c = 0; c < 3; c++) {
       k->FR[c * nb + i] = fr[c];

@@ -159,6 +159,7 @@ static void strip_forces(const tsg_fluid_def *f, const double g[3], double t,
       v3_scale(vn, -f->c_pressure * 0.5 * rho * d * vnn, fl);
       v3_axpy(-2.7 * f->c_tangential * sqrt(rho * mu * d * vnn), vt, fl);
       v3_axpy(w, fl, fR);
+      if (in->q_axial) *in->q_axial += w * s * v3_dot(in->b, fl) * sqrt(in->inv_l2);
       *p_diss += w * v3_dot(fl, v); /* on the local relative velocity: <= 0 */
       v3_scale(in->b, s, arm);
       v3_cross(arm, fl, m);
@@ -215,6 +216,7 @@ static void wave_inertia(const tsg_fluid_def *f, const double g[3], double t,
       v3_scale(dudt, w * rhoA, fl);
       v3_axpy(w * mpl, an, fl);
       v3_add(fR, fl, fR);
+      if (in->q_axial) *in->q_axial += s * v3_dot(in->b, fl) * sqrt(in->inv_l2);
       v3_scale(in->b, s, arm);
       v3_cross(arm, fl, m);
       v3_add(tauR, m, tauR);
@@ -272,6 +274,10 @@ static void wetted_bar(const tsg_fluid_def *f, const double g[3], double t,
   added_mass_coupling(f, &iw, vt, vn, Fa, Ta);
   if (f->buoyancy) v3_axpy(-f->density * TSG_PI * 0.25 * in->d * in->d * lw, g, Fa);
   v3_add(fR, Fa, fR);
+  if (in->q_axial && !f->strip) /* the lumped forces act at the wetted centre */
+    *in->q_axial += w->sc * v3_dot(in->b, fR) * sqrt(in->inv_l2);
+  else if (in->q_axial)
+    *in->q_axial += w->sc * v3_dot(in->b, Fa) * sqrt(in->inv_l2);
   v3_cross(arm, Fa, m);
   v3_add(tauR, m, tauR);
   v3_add(tauR, Ta, tauR);
@@ -394,21 +400,26 @@ void tsgi_fluid_strings(const tsg_model *m, double t, const double *n, const dou
   }
 }
 
-/* Sphere of the point mass at bar-end node e, if it has one and is wetted: its volume. */
+/* Immersed volume of the sphere of the point mass at nodal point e (0 if it has none):
+ * under a free surface the cap of depth h below it, π h² (3R − h)/3, so that buoyancy and
+ * added mass grow continuously as it goes under. */
 static double wetted_sphere(const tsg_model *m, double t, int e, const double *x) {
-  const double d = m->end_sphere[e];
+  const double d = m->end_sphere[e], R = 0.5 * d;
   if (!(d > 0) || !m->fluid.enabled) return 0.0;
-  if (m->fluid.has_surface && x[2] > tsgi_fluid_surface_z(&m->fluid, m->gravity, x, t)) return 0.0;
-  return TSG_PI * d * d * d / 6.0;
+  if (!m->fluid.has_surface) return TSG_PI * d * d * d / 6.0;
+  double h = tsgi_fluid_surface_z(&m->fluid, m->gravity, x, t) - (x[2] - R);
+  h = h < 0 ? 0 : h > d ? d : h;
+  return TSG_PI * h * h * (3 * R - h) / 3.0;
 }
 
 double tsgi_fluid_sphere_added_mass(const tsg_model *m, double t, int e, const double *x) {
   return 0.5 * m->fluid.c_added_mass * m->fluid.density * wetted_sphere(m, t, e, x);
 }
 
-/* A sphere of diameter d: buoyancy ρ g V (when buoyancy is on), pressure drag
- * cp ½ ρ (π d²/4) ‖v‖ v on the relative velocity, and in a wave the Froude-Krylov and
- * added-mass inertia (ρ V + ca ρ V/2) ∂u/∂t. */
+/* A sphere of diameter d, V its immersed volume: buoyancy ρ g V (when buoyancy is on),
+ * pressure drag cp 0.47 ½ ρ (π d²/4) ‖v‖ v (V/V_sphere) on the relative velocity (0.47:
+ * a sphere's drag coefficient at moderate Reynolds numbers, cp scaling it like the bars'),
+ * and in a wave the Froude-Krylov and added-mass inertia (ρ V + ca ρ V/2) ∂u/∂t. */
 void tsgi_fluid_spheres(const tsg_model *m, double t, const double *n, const double *nd, double *f,
                         tsgi_power *pw) {
   const tsg_fluid_def *fl = &m->fluid;
@@ -419,7 +430,8 @@ void tsgi_fluid_spheres(const tsg_model *m, double t, const double *n, const dou
     double u[3], dudt[3], v[3], F[3];
     tsgi_fluid_velocity(fl, m->gravity, x, t, u, dudt);
     v3_sub(xd, u, v);
-    v3_scale(v, -fl->c_pressure * 0.5 * rho * 0.25 * TSG_PI * d * d * v3_norm(v), F);
+    const double frac = V / (TSG_PI * d * d * d / 6.0);
+    v3_scale(v, -fl->c_pressure * 0.47 * 0.5 * rho * 0.25 * TSG_PI * d * d * v3_norm(v) * frac, F);
     if (pw) pw->fluid_dissipation += v3_dot(F, v);
     if (fl->buoyancy) v3_axpy(-rho * V, m->gravity, F);
     if (fl->flow == TSG_FLOW_WAVE)

@@ -35,6 +35,9 @@ typedef struct {
   double d;             ///< diameter (m)
   double mA;            ///< added mass (kg)
   const tsgi_wet *wet;  ///< wetted segment (NULL: computed here when there is a surface)
+  double *q_axial;      ///< out, may be NULL: Σ s ê·F over the fluid forces F at points s of
+                        ///< the bar (N; their share of the axial equation of b, zero for
+                        ///< forces at the centre), added to
 } tsgi_fluid_bar_in;
 
 /// fR (N) and τR (N·m) of one bar at time t (eq. 33-35), buoyancy and wave inertia

@@ -98,7 +98,9 @@ tsg_status tsg_model_rest_forces(const tsg_model *model, double *tension, double
   for (int j = 0; !st && j < model->npart; j++) { /* particles after the bars */
     const int e = 2 * model->nb + j;
     const double a = v3_norm(acc + 3 * e);
-    if (bar_residual) bar_residual[model->nb + j] = model->end_mass[e] * a;
+    const double mass =
+        model->end_mass[e] + tsgi_fluid_sphere_added_mass(model, 0.0, e, model->n0 + 3 * e);
+    if (bar_residual) bar_residual[model->nb + j] = mass * a;
     if (bar_acceleration) bar_acceleration[model->nb + j] = a;
   }
   tsgi_dyn_destroy(&d);

@@ -623,6 +623,11 @@ static tsg_status validate_items(tsg_model *m) {
                              (int)f->added_mass_model);
     if (f->has_surface && !isfinite(f->surface))
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface", "fluid: surface is not finite");
+    if (f->has_surface && (m->gravity[0] != 0 || m->gravity[1] != 0 || m->gravity[2] > 0))
+      return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface",
+                             "fluid: a free surface is a level z = surface: gravity must point "
+                             "along -z (or be zero), got [%g, %g, %g]",
+                             m->gravity[0], m->gravity[1], m->gravity[2]);
     if (f->has_surface && f->flow == TSG_FLOW_WAVE && f->wave_depth_z0 != f->surface)
       return tsgi_model_fail(m, TSG_ITEM_FLUID, 0, "surface",
                              "fluid: wave: surface (%g m) differs from fluid: surface (%g m); both "

@@ -129,12 +129,13 @@ static void end_forces(tsgo_rows *r, tsg_sim *sim) {
   }
 }
 
-static void bar_fluid(const tsgo_rows *r, tsg_sim *sim, int i, double fR[3]);
+static void bar_fluid(const tsgo_rows *r, tsg_sim *sim, int i, double fR[3], double *q);
 
 /* Axial force of bar i, compression positive: the multiplier of the length constraint.
-   Along the bar, a r̈_t + g b̈_t = ê·(f1 + f2 + fR) and g r̈_t + c b̈_t = ½ ê·(f2 − f1) − C
-   with b̈_t = −‖ḃ‖²/l (bar_mass.h); for a uniform bar (g = 0, c = mb/12)
-   C = −(½ b̂·(f2 − f1) + (mb/12) ‖ḃ‖²/l) (eq. 24 without the projector H). */
+   Along the bar, a r̈_t + g b̈_t = ê·(f1 + f2 + fR) and g r̈_t + c b̈_t = ½ ê·(f2 − f1) + q + C
+   with b̈_t = −‖ḃ‖²/l (bar_mass.h) and q = Σ s ê·F the axial share of fluid forces off
+   the centre (a wetted segment, strip theory); for a uniform bar (g = 0, c = mb/12)
+   C = −(½ b̂·(f2 − f1) + (mb/12) ‖ḃ‖²/l) − q (eq. 24 without the projector H). */
 static double bar_compression(const tsgo_rows *r, tsg_sim *sim, int i) {
   const tsg_model *m = r->m;
   const double *n1 = r->n + 6 * i, *v1 = r->nd + 6 * i, *f1 = r->f + 6 * i;
@@ -142,23 +143,24 @@ static double bar_compression(const tsgo_rows *r, tsg_sim *sim, int i) {
   v3_sub(n1 + 3, n1, b);
   v3_sub(v1 + 3, v1, bd);
   v3_sub(f1 + 3, f1, df);
-  double l = sqrt(v3_dot(b, b));
-  if (!m->general_mass) return -(0.5 * v3_dot(b, df) / l + m->mb[i] / 12.0 * v3_dot(bd, bd) / l);
-  double me[2], fR[3] = {0, 0, 0}, Fr[3];
+  double l = sqrt(v3_dot(b, b)), fR[3] = {0, 0, 0}, q = 0;
+  if (m->fluid.enabled) bar_fluid(r, sim, i, fR, &q);
+  if (!m->general_mass)
+    return -(0.5 * v3_dot(b, df) / l + m->mb[i] / 12.0 * v3_dot(bd, bd) / l) - q;
+  double me[2], Fr[3];
   for (int e = 0; e < 2; e++)
     me[e] = m->end_mass[2 * i + e] +
             tsgi_fluid_sphere_added_mass(m, tsg_sim_time(sim), 2 * i + e, n1 + 3 * e);
   const tsgi_bar_mass M = tsgi_bar_mass_rigid(m->mb[i], me[0], me[1]);
-  if (m->fluid.enabled) bar_fluid(r, sim, i, fR);
   v3_add(f1, f1 + 3, Fr);
   v3_add(Fr, fR, Fr);
   const double bdd = -v3_dot(bd, bd) / l, rdd = (v3_dot(b, Fr) / l - M.ax.g * bdd) / M.ax.a;
-  return M.ax.g * rdd + M.ax.c * bdd - 0.5 * v3_dot(b, df) / l;
+  return M.ax.g * rdd + M.ax.c * bdd - 0.5 * v3_dot(b, df) / l - q;
 }
 
 /* Fluid force fR on the centre of bar i (eq. 33): drag, friction, the ω×vt term and
    buoyancy; the added-mass reaction −mA H r̈ is part of the mass matrix, not of fR. */
-static void bar_fluid(const tsgo_rows *r, tsg_sim *sim, int i, double fR[3]) {
+static void bar_fluid(const tsgo_rows *r, tsg_sim *sim, int i, double fR[3], double *q) {
   const tsg_model *m = r->m;
   const double *n1 = r->n + 6 * i, *v1 = r->nd + 6 * i;
   double b[3], bd[3], c[3], cd[3], om[3], tau[3];
@@ -171,7 +173,7 @@ static void bar_fluid(const tsgo_rows *r, tsg_sim *sim, int i, double fR[3]) {
   double inv_l2 = 1.0 / v3_dot(b, b);
   v3_cross(b, bd, om);
   v3_scale(om, inv_l2, om);
-  tsgi_fluid_bar_in in = {b, bd, c, cd, om, inv_l2, m->L[i], m->dia[i], m->mA[i], NULL};
+  tsgi_fluid_bar_in in = {b, bd, c, cd, om, inv_l2, m->L[i], m->dia[i], m->mA[i], NULL, q};
   tsgi_fluid_bar(&m->fluid, m->gravity, tsg_sim_time(sim), &in, fR, tau);
 }
 
@@ -208,7 +210,7 @@ static tsg_status fill_forces(tsgo_rows *r, tsg_sim *sim) {
     for (int k = 0; k < r->nb; k++) {
       double *fR = r->val[5] + 3 * k;
       if (r->m->fluid.enabled)
-        bar_fluid(r, sim, r->bar[k], fR);
+        bar_fluid(r, sim, r->bar[k], fR, NULL);
       else
         fR[0] = fR[1] = fR[2] = 0;
     }

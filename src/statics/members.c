@@ -205,17 +205,17 @@ done:
 
 void tsgs_fluid_nodal(const tsg_model *m, int i, const double *n6, double *f6) {
   const double *n1 = n6, *n2 = n6 + 3;
-  double b[3], r[3], z3[3] = {0, 0, 0}, fR[3], tR[3], t[3];
+  double b[3], r[3], z3[3] = {0, 0, 0}, fR[3], tR[3], t[3], q = 0;
   v3_sub(n2, n1, b);
   v3_add(n1, n2, r);
   v3_scale(r, 0.5, r);
   double il2 = 1.0 / v3_dot(b, b);
-  tsgi_fluid_bar_in in = {b, z3, r, z3, z3, il2, m->L[i], m->dia[i], m->mA[i], NULL};
+  tsgi_fluid_bar_in in = {b, z3, r, z3, z3, il2, m->L[i], m->dia[i], m->mA[i], NULL, &q};
   tsgi_fluid_bar(&m->fluid, m->gravity, 0.0, &in, fR, tR);
-  v3_cross(tR, b, t); /* a torque τ⊥ is the couple ±(τ × b)/l² at the ends */
-  for (int k = 0; k < 3; k++) {
-    f6[k] = 0.5 * fR[k] - t[k] * il2;
-    f6[3 + k] = 0.5 * fR[k] + t[k] * il2;
+  v3_cross(tR, b, t);           /* a torque τ⊥ is the couple ±(τ × b)/l² at the ends */
+  for (int k = 0; k < 3; k++) { /* forces off the centre: their axial share ±q ê (q = Σ s ê·F) */
+    f6[k] = 0.5 * fR[k] - t[k] * il2 - q * b[k] * sqrt(il2);
+    f6[3 + k] = 0.5 * fR[k] + t[k] * il2 + q * b[k] * sqrt(il2);
   }
 }
 

@@ -24,7 +24,8 @@ static void bar_along_x(bar_state *s, double L, double d, double mA, const doubl
   s->bd[0] = w[1] * s->b[2] - w[2] * s->b[1];
   s->bd[1] = w[2] * s->b[0] - w[0] * s->b[2];
   s->bd[2] = w[0] * s->b[1] - w[1] * s->b[0];
-  s->in = (tsgi_fluid_bar_in){s->b, s->bd, s->r, s->rd, s->omega, 1.0 / (L * L), L, d, mA, NULL};
+  s->in =
+      (tsgi_fluid_bar_in){s->b, s->bd, s->r, s->rd, s->omega, 1.0 / (L * L), L, d, mA, NULL, NULL};
 }
 
 static void test_drag_and_taylor(void) {

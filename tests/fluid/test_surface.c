@@ -129,7 +129,7 @@ static void test_pile(void) {
   for (int strip = 0; strip < 2; strip++) {
     f.strip = strip;
     double t = 0.75 * Tw; /* k x − ω t = −3π/2: sin = 1, η = a cos = 0 */
-    tsgi_fluid_bar_in in = {b, z3, r, z3, z3, 1 / (L * L), L, d, ca * rho * A * L, NULL};
+    tsgi_fluid_bar_in in = {b, z3, r, z3, z3, 1 / (L * L), L, d, ca * rho * A * L, NULL, NULL};
     double fR[3], tau[3];
     tsgi_fluid_bar(&f, G, t, &in, fR, tau);
     double c = rho * A * (1 + ca) * a * w * w;
@@ -202,12 +202,12 @@ static void test_dry_and_half(void) {
   f.enabled = 1, f.buoyancy = 1, f.has_surface = 1, f.surface = 0;
   const double G[3] = {0, 0, -9.81}, d = 0.1, L = 2, A = PI * d * d / 4;
   double b[3] = {L, 0, 0}, r[3] = {0, 0, 5}, v[3] = {0.3, 0.2, -1}, om[3] = {0, 0, 0};
-  tsgi_fluid_bar_in in = {b, om, r, v, om, 1 / (L * L), L, d, 1000 * A * L, NULL};
+  tsgi_fluid_bar_in in = {b, om, r, v, om, 1 / (L * L), L, d, 1000 * A * L, NULL, NULL};
   double fR[3], tau[3];
   tsgi_fluid_bar(&f, G, 0, &in, fR, tau);
   CHECK(fR[0] == 0 && fR[1] == 0 && fR[2] == 0 && tau[0] == 0 && tau[1] == 0 && tau[2] == 0);
   double b2[3] = {0, 0, L}, r2[3] = {0, 0, 0}, z3[3] = {0, 0, 0};
-  tsgi_fluid_bar_in in2 = {b2, z3, r2, z3, z3, 1 / (L * L), L, d, 1000 * A * L, NULL};
+  tsgi_fluid_bar_in in2 = {b2, z3, r2, z3, z3, 1 / (L * L), L, d, 1000 * A * L, NULL, NULL};
   tsgi_fluid_bar(&f, G, 0, &in2, fR, tau);
   CHECK_REL(fR[2], 1000 * 9.81 * A * L / 2, 1e-12);
   /* tilted: the buoyancy acts at the wetted centroid, a torque about the bar's centre */
