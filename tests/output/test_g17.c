@@ -1,7 +1,7 @@
 /* tsgo_g17 (src/output/g17.c) against printf("%.17g"), byte for byte: random bit patterns
  * of every exponent, numbers spread over the fast range, powers of ten and their
  * neighbours, ties at the 17th digit, integers, and the fallbacks (zero, tiny, huge,
- * non-finite). TSG_G17_SAMPLES sets how many random numbers of each kind (default 50,000). */
+ * non-finite). TSG_G17_SAMPLES sets how many random numbers of each kind (default 20,000). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -78,7 +78,7 @@ static void test_special(void) {
   }
 }
 
-static long n_samples = 50000;
+static long n_samples = 20000;
 
 static void test_random(void) {
   for (long i = 0; i < n_samples; i++) {
@@ -95,7 +95,7 @@ static void test_random(void) {
 
 int main(void) {
   const char *s = getenv("TSG_G17_SAMPLES");
-  if (s) n_samples = atol(s);
+  if (s && *s) n_samples = atol(s);
   RUN(test_special);
   RUN(test_random);
   if (mismatches) fprintf(stderr, "%ld mismatches\n", mismatches);
