@@ -420,23 +420,33 @@ double tsgi_fluid_sphere_added_mass(const tsg_model *m, double t, int e, const d
  * pressure drag cp 0.47 ½ ρ (π d²/4) ‖v‖ v (V/V_sphere) on the relative velocity (0.47:
  * a sphere's drag coefficient at moderate Reynolds numbers, cp scaling it like the bars'),
  * and in a wave the Froude-Krylov and added-mass inertia (ρ V + ca ρ V/2) ∂u/∂t. */
+int tsgi_fluid_sphere_force(const tsg_model *m, double t, int e, const double *x, const double *xd,
+                            double F[3], double *p_diss) {
+  const tsg_fluid_def *fl = &m->fluid;
+  const double V = wetted_sphere(m, t, e, x);
+  F[0] = F[1] = F[2] = 0;
+  if (V == 0) return 0;
+  const double d = m->end_sphere[e], rho = fl->density;
+  double u[3], dudt[3], v[3];
+  tsgi_fluid_velocity(fl, m->gravity, x, t, u, dudt);
+  v3_sub(xd, u, v);
+  const double frac = V / (TSG_PI * d * d * d / 6.0);
+  v3_scale(v, -fl->c_pressure * 0.47 * 0.5 * rho * 0.25 * TSG_PI * d * d * v3_norm(v) * frac, F);
+  if (p_diss) *p_diss += v3_dot(F, v);
+  if (fl->buoyancy) v3_axpy(-rho * V, m->gravity, F);
+  if (fl->flow == TSG_FLOW_WAVE)
+    v3_axpy(rho * V + tsgi_fluid_sphere_added_mass(m, t, e, x), dudt, F);
+  return 1;
+}
+
 void tsgi_fluid_spheres(const tsg_model *m, double t, const double *n, const double *nd, double *f,
                         tsgi_power *pw) {
-  const tsg_fluid_def *fl = &m->fluid;
   for (int e = 0; e < m->nn; e++) {
-    const double *x = n + 3 * e, *xd = nd + 3 * e, V = wetted_sphere(m, t, e, x);
-    if (V == 0) continue;
-    const double d = m->end_sphere[e], rho = fl->density;
-    double u[3], dudt[3], v[3], F[3];
-    tsgi_fluid_velocity(fl, m->gravity, x, t, u, dudt);
-    v3_sub(xd, u, v);
-    const double frac = V / (TSG_PI * d * d * d / 6.0);
-    v3_scale(v, -fl->c_pressure * 0.47 * 0.5 * rho * 0.25 * TSG_PI * d * d * v3_norm(v) * frac, F);
-    if (pw) pw->fluid_dissipation += v3_dot(F, v);
-    if (fl->buoyancy) v3_axpy(-rho * V, m->gravity, F);
-    if (fl->flow == TSG_FLOW_WAVE)
-      v3_axpy(rho * V + tsgi_fluid_sphere_added_mass(m, t, e, x), dudt, F);
+    double F[3];
+    if (!m->end_sphere[e] || !tsgi_fluid_sphere_force(m, t, e, n + 3 * e, nd + 3 * e, F,
+                                                      pw ? &pw->fluid_dissipation : NULL))
+      continue;
     v3_add(f + 3 * e, F, f + 3 * e);
-    if (pw) pw->fluid += v3_dot(F, xd);
+    if (pw) pw->fluid += v3_dot(F, nd + 3 * e);
   }
 }

@@ -64,6 +64,11 @@ void tsgi_fluid_strings(const tsg_model *m, double t, const double *n, const dou
 void tsgi_fluid_spheres(const tsg_model *m, double t, const double *n, const double *nd, double *f,
                         tsgi_power *pw);
 
+/// Fluid force F (N) on the sphere at nodal point e at position x, velocity xd; adds the
+/// drag's power to *p_diss (may be NULL). Returns 0 (and F = 0) when it has no wetted sphere.
+int tsgi_fluid_sphere_force(const tsg_model *m, double t, int e, const double *x, const double *xd,
+                            double F[3], double *p_diss);
+
 /// Added mass (kg) of the sphere at bar-end node e at position x: ca ρ V/2 while wetted.
 double tsgi_fluid_sphere_added_mass(const tsg_model *m, double t, int e, const double *x);
 

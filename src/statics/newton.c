@@ -22,6 +22,7 @@
 #include <string.h>
 
 #include "core/vec3.h"
+#include "fluid/fluid.h"
 #include "statics/statics_impl.h"
 
 typedef struct {
@@ -63,7 +64,7 @@ tsg_status tsgs_newton_create(const tsg_model *m, const double *l0, tsgs_newton 
   w->N = m->nr + m->nb;
   size_t nc = (size_t)m->ncoord;
   /* entries: 36 per string, 36 + 12 + 12 per bar (fluid, H, G), 1 per ground node */
-  w->cap = 36L * m->ns + 96L * m->nb + m->n_nodes + 16;
+  w->cap = 36L * m->ns + 96L * m->nb + 9L * m->nn + m->n_nodes + 16;
   w->n = malloc(sizeof(double) * nc);
   w->f = malloc(sizeof(double) * nc);
   w->t = malloc(sizeof(trip) * (size_t)w->cap);
@@ -171,6 +172,22 @@ static void assemble_fluid(tsgs_newton *w, const double *n) {
       n6[c] = keep;
       for (int r = 0; r < 6; r++)
         add_nn(w, 6 * i + r, 6 * i + c, (fp[r] - fm[r]) / (2 * h));
+    }
+  }
+  static const double z3[3] = {0, 0, 0};
+  for (int e = 0; e < m->nn; e++) { /* the spheres of point masses: buoyancy of their cap */
+    if (!m->end_sphere[e]) continue;
+    double x[3], fp[3], fm[3], h = 1e-7 * m->end_sphere[e];
+    memcpy(x, n + 3 * e, sizeof x);
+    for (int c = 0; c < 3; c++) {
+      double keep = x[c];
+      x[c] = keep + h;
+      tsgi_fluid_sphere_force(m, 0.0, e, x, z3, fp, NULL);
+      x[c] = keep - h;
+      tsgi_fluid_sphere_force(m, 0.0, e, x, z3, fm, NULL);
+      x[c] = keep;
+      for (int r = 0; r < 3; r++)
+        add_nn(w, 3 * e + r, 3 * e + c, (fp[r] - fm[r]) / (2 * h));
     }
   }
 }

@@ -195,6 +195,71 @@ static void test_pile_reactions(void) {
   }
 }
 
+static int equilibrium_of(const char *text, tsg_equilibrium_result *r) {
+  tsg_model *m = load_text(text);
+  CHECK(m != NULL);
+  if (!m) return -1;
+  tsg_equilibrium_options o = tsg_default_equilibrium_options();
+  char err[256] = "";
+  tsg_status st = tsg_equilibrium(m, &o, r, err, sizeof err);
+  CHECK_OK(st);
+  if (st) fprintf(stderr, "%s\n", err);
+  tsg_model_destroy(&m);
+  return st ? -1 : 0;
+}
+
+/* The axial force of a bar floating upright at half its length: the buoyancy ρ g A l/2
+ * acts at s = −¼, so the bar carries mb g/4 (the mean of its internal force, compression
+ * from the buoyancy below, tension from the weight above). And a buoy (a sphere on a
+ * particle held in x and y) floats at the draft h where its cap π h² (3R − h)/3 displaces
+ * its mass. */
+static void test_floating_statics(void) {
+  const double d = 0.1, L = 2, A = PI * d * d / 4, mb = 1000 * A * L / 2, g = 9.81;
+  char text[1024];
+  snprintf(text, sizeof text,
+           "format: tsgflow/1\n"
+           "nodes: [[0, 0, -0.9], [0, 0, 1.1]]\n"
+           "bars: [{nodes: [1, 2], mass: %.17g, diameter: %g}]\n"
+           "constraints: [{fix: 1, axes: [x, y]}, {fix: 2, axes: [x, y]}]\n"
+           "gravity: [0, 0, -%g]\n"
+           "fluid: {surface: 0}\n",
+           mb, d, g);
+  tsg_equilibrium_result r;
+  if (!equilibrium_of(text, &r)) {
+    MEASURE("half-draft bar: lower end z (m)", r.xyz[2]);
+    MEASURE("half-draft bar: axial force (N)", r.bar_forces[0]);
+    MEASURE("analytic mb g/4 (N)", mb * g / 4);
+    CHECK_NEAR(r.xyz[2], -1.0, 1e-9);
+    CHECK_REL(r.bar_forces[0], mb * g / 4, 1e-9);
+    tsg_equilibrium_result_free(&r);
+  }
+  const double D = 0.3, R = D / 2, mass = 5;
+  snprintf(text, sizeof text,
+           "format: tsgflow/1\n"
+           "nodes: [[0, 0, -3], [1, 0, -3], [2, 0, 0]]\n"
+           "bars: [{nodes: [1, 2], mass: 1, diameter: 0.02}]\n"
+           "masses: [{node: 3, mass: %g, diameter: %g}]\n"
+           "constraints: [{fix: 1}, {fix: 2}, {fix: 3, axes: [x, y]}]\n"
+           "gravity: [0, 0, -%g]\n"
+           "fluid: {surface: 0}\n",
+           mass, D, g);
+  double lo = 0, hi = D; /* the draft by bisection on the cap volume */
+  for (int it = 0; it < 200; it++) {
+    double h = 0.5 * (lo + hi);
+    if (PI * h * h * (3 * R - h) / 3 * 1000 > mass)
+      hi = h;
+    else
+      lo = h;
+  }
+  const double zc = R - 0.5 * (lo + hi); /* the centre above the surface */
+  if (!equilibrium_of(text, &r)) {
+    MEASURE("buoy: centre above the surface (m)", r.xyz[8]);
+    MEASURE("analytic from the cap volume (m)", zc);
+    CHECK_NEAR(r.xyz[8], zc, 1e-9);
+    tsg_equilibrium_result_free(&r);
+  }
+}
+
 /* Above the surface there is no fluid: a bar wholly in the air gets no force, and the
  * buoyancy of a bar that is half wetted is half the full one, at the wetted centroid. */
 static void test_dry_and_half(void) {
@@ -264,6 +329,7 @@ int main(void) {
   RUN(test_hinged_bar);
   RUN(test_pile);
   RUN(test_pile_reactions);
+  RUN(test_floating_statics);
   RUN(test_dry_and_half);
   return TSG_TEST_DONE();
 }
