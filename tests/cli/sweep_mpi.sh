@@ -28,7 +28,7 @@ cmp -s "$W/serial/sweep.csv" "$W/mpi/sweep.csv" || die "mpirun -n 2 gives anothe
 grep -q "6 of 6 cases finished" "$W/mpi.out" || die "mpirun output: $(cat "$W/mpi.out")"
 
 # SIGKILL to mpirun mid-way; the rerun completes the sweep
-sed -e 's/t_end: 0.3/t_end: 1.0/' "$W/s.yaml" >"$W/long.yaml"
+sed -e 's/t_end: 0.3/t_end: 150/' "$W/s.yaml" >"$W/long.yaml"
 $MPIRUN "$BIN" sweep "$W/long.yaml" -o "$W/long" >/dev/null 2>&1 &
 pid=$! # mpirun itself
 for _ in $(seq 200); do
