@@ -422,8 +422,9 @@ static tsg_status draw_fixed_errors(const tsg_run_plot *req, tsg_run_plot_result
       snprintf(text + 64 * f, 64, "node %d", nodes[f]);
     } else {
       char ax[8] = "";
+      int na = 0;
       for (int c = 0; c < 3; c++)
-        if (axes[f] & (1u << c)) strncat(ax, &"xyz"[c], 1);
+        if (axes[f] & (1u << c)) ax[na++] = "xyz"[c];
       snprintf(text + 64 * f, 64, "node %d (%s fixed)", nodes[f], ax);
     }
     labels[f] = text + 64 * f;

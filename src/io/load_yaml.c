@@ -652,7 +652,7 @@ static int load_strings(loader *L, const ynode *v) {
   L->item = "string";
   int i = 0;
   for (const ynode *e = v->u.first; e; e = e->next, i++) {
-    const ynode *f[S_COUNT], *k[S_COUNT];
+    const ynode *f[S_COUNT] = {0}, *k[S_COUNT] = {0};
     tsg_string_def s = tsg_default_string();
     s.diameter = L->string_diameter;
     L->index = i + 1;
@@ -728,7 +728,7 @@ static int load_constraints(loader *L, const ynode *v) {
   L->item = "constraint";
   int i = 0;
   for (const ynode *e = v->u.first; e; e = e->next, i++) {
-    const ynode *f[C_COUNT], *k[C_COUNT];
+    const ynode *f[C_COUNT] = {0}, *k[C_COUNT] = {0};
     tsg_constraint_def c = tsg_default_constraint();
     L->index = i + 1;
     if (need_map(L, e, NULL, "{fix: i, ...} or {pin: [i, j], ...}") ||
@@ -912,7 +912,7 @@ static const char *const wave_names[] = {"height", "period", "surface"};
 static int load_fluid(loader *L, const ynode *v) {
   L->item = "fluid", L->index = 0;
   if (is_null(v) || text_is(v, "none")) return 0; /* vacuum */
-  const ynode *f[F_COUNT], *k[F_COUNT], *c[4], *s[2], *w[3];
+  const ynode *f[F_COUNT] = {0}, *k[F_COUNT] = {0}, *c[4] = {0}, *s[2] = {0}, *w[3] = {0};
   tsg_fluid_def d = tsg_default_fluid();
   int flow = TSG_FLOW_UNIFORM, amodel = (int)d.added_mass_model;
   d.enabled = 1;
