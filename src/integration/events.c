@@ -12,7 +12,15 @@
  * roots use its rest lengths at (t, y) itself, one call per evaluation of the event
  * functions: with those of its last right-hand side (another time) g was not a function
  * of (t, y), and a string slackened by its controller was found slack again and again at
- * the restart point until max_steps (crawl's report, test_events.c). */
+ * the restart point until max_steps (crawl's report, test_events.c).
+ *
+ * The string roots have a dead band of δ = max(atol, 1e-12 l0) about the switch (atol:
+ * the absolute tolerance on the coordinates): a string taut at the integrator's (re)start
+ * has the root l − l0 + δ, a slack one l − l0 − δ. A string that sits at its rest length
+ * (a link of zero force density at rest) otherwise crosses l = l0 by round-off and
+ * integration noise at every step, each crossing a root and a restart: a 99-bar grid
+ * stalled at t = 0.06 s in such a storm. The kink is then restarted at most δ past it,
+ * within the tolerance the run asked for. */
 #include <math.h>
 #include <nvector/nvector_serial.h>
 
@@ -58,8 +66,11 @@ int tsgi_event_roots(double t, N_Vector yv, double *g, void *data) {
   for (int k = 0; k < m->ns; k++) {
     double sv[3];
     v3_sub(s->n + 3 * m->s_node[2 * k + 1], s->n + 3 * m->s_node[2 * k], sv);
-    g[k] = v3_norm(sv) - l0[k];
+    const double ext = v3_norm(sv) - l0[k];
+    if (!s->ev_armed) s->ev_side[k] = ext > 0 ? 1.0 : -1.0;
+    g[k] = ext + s->ev_side[k] * fmax(s->o.atol, 1e-12 * fabs(l0[k]));
   }
+  s->ev_armed = 1;
   if (m->ground.enabled) node_roots(m, s->n, s->nd, g + m->ns);
   return 0;
 }

@@ -260,6 +260,7 @@ static tsg_status integrator_init(tsg_sim *s, double t0) {
   N_Vector atol = N_VClone(s->y);
   if (!atol) return TSG_ERR_NOMEM;
   fill_atol(s, atol);
+  s->ev_armed = 0;
   int flag = is_erk(s) ? erk_init(s, t0, atol) : bdf_init(s, t0, atol);
   N_VDestroy(atol);
   if (flag) {
@@ -319,6 +320,7 @@ static void integrator_counts(tsg_sim *s) {
  * the step size but restarts at order 1 (its history is of the old right-hand side). */
 static tsg_status integrator_reset(tsg_sim *s, double t) {
   tsgi_dense_restart(s);
+  s->ev_armed = 0; /* the string roots take their sides again at the restart point */
   s->fixed_fsal = 0;
   if (!s->mem) return TSG_OK;
   integrator_counts(s);
@@ -499,7 +501,7 @@ void tsg_sim_destroy(tsg_sim **ps) {
   tsgi_dyn_destroy(&s->dyn);
   free(s->root_info);
   double *arrays[] = {s->n,       s->nd,     s->ndd,     s->n_out, s->nd_out, s->l0,
-                      s->l0_ctrl, s->l0_out, s->l0_root, s->fxyz,  s->fvel};
+                      s->l0_ctrl, s->l0_out, s->l0_root, s->fxyz,  s->fvel,   s->ev_side};
   for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++)
     free(arrays[k]);
   free(s);
@@ -512,7 +514,7 @@ static tsg_status alloc_arrays(tsg_sim *s) {
   double **full[] = {&s->n, &s->nd, &s->ndd, &s->n_out, &s->nd_out};
   for (size_t k = 0; k < sizeof full / sizeof full[0]; k++)
     if (!(*full[k] = calloc(nc, sizeof(double)))) return TSG_ERR_NOMEM;
-  double **str[] = {&s->l0, &s->l0_ctrl, &s->l0_out, &s->l0_root};
+  double **str[] = {&s->l0, &s->l0_ctrl, &s->l0_out, &s->l0_root, &s->ev_side};
   for (size_t k = 0; k < sizeof str / sizeof str[0]; k++) {
     if (!(*str[k] = malloc(sizeof(double) * ns))) return TSG_ERR_NOMEM;
     memcpy(*str[k], m->s_l0, sizeof(double) * (size_t)m->ns);

@@ -57,6 +57,8 @@ struct tsg_sim {
   double *l0_out;         /* rest lengths in force at the output state */
   double *l0_root;        /* the controller's rest lengths at the last event-function call */
   long root_ctrl_calls;   /* controller calls made by the event functions */
+  double *ev_side;        /* per string: +1 taut, −1 slack at the last (re)start (events.c) */
+  int ev_armed;           /* ev_side holds the sides of the current integrator start */
   double *fxyz, *fvel;    /* file-node scratch for the controller */
   tsg_controller_fn ctrl;
   void *ctrl_user;

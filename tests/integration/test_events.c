@@ -8,6 +8,7 @@
 #include "forces/prism_model.h"
 #include "tsg_test.h"
 #include "tsgflow.h"
+#include "tsgflow_generators.h"
 
 #define T_END 0.6
 #define NN 12
@@ -203,7 +204,33 @@ static void controller_slackens_a_string(void) {
   }
 }
 
+/* A structure at rest whose links sit exactly at their rest length (zero force density)
+ * must not drown in slack/taut roots from round-off: the 99-bar grid at rest stalled at
+ * t = 0.06 s (thousands of roots at one time) before the string roots had a dead band. */
+static void links_at_rest_length(void) {
+  tsg_grid_def p = tsg_default_grid();
+  p.nx = 3, p.ny = 11, p.fix_bottom = 1, p.common.water = 1;
+  tsg_model *m = NULL;
+  char err[256] = "";
+  CHECK_OK(tsg_generate_grid(&p, &m, err, sizeof err));
+  if (!m) return;
+  CHECK_OK(tsg_model_finalize(m));
+  tsg_sim_options o = tsg_default_sim_options();
+  o.t_end = 1.0;
+  o.max_steps = 20000;
+  tsg_sim *s = NULL;
+  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  CHECK_OK(tsg_sim_advance(s, 1.0));
+  tsg_stats st;
+  tsg_sim_get_stats(s, &st);
+  MEASURE("grid at rest, 1 s: steps", st.steps);
+  CHECK(st.steps < 2000);
+  tsg_sim_destroy(&s);
+  tsg_model_destroy(&m);
+}
+
 int main(void) {
+  RUN(links_at_rest_length);
   RUN(controller_slackens_a_string);
   RUN(every_method_every_tolerance);
   RUN(fehlberg78_refused);
