@@ -443,8 +443,8 @@ void tsgi_fluid_spheres(const tsg_model *m, double t, const double *n, const dou
                         tsgi_power *pw) {
   for (int e = 0; e < m->nn; e++) {
     double F[3];
-    if (!m->end_sphere[e] || !tsgi_fluid_sphere_force(m, t, e, n + 3 * e, nd + 3 * e, F,
-                                                      pw ? &pw->fluid_dissipation : NULL))
+    if (!(m->end_sphere[e] > 0) || !tsgi_fluid_sphere_force(m, t, e, n + 3 * e, nd + 3 * e, F,
+                                                            pw ? &pw->fluid_dissipation : NULL))
       continue;
     v3_add(f + 3 * e, F, f + 3 * e);
     if (pw) pw->fluid += v3_dot(F, nd + 3 * e);

@@ -176,7 +176,7 @@ static void assemble_fluid(tsgs_newton *w, const double *n) {
   }
   static const double z3[3] = {0, 0, 0};
   for (int e = 0; e < m->nn; e++) { /* the spheres of point masses: buoyancy of their cap */
-    if (!m->end_sphere[e]) continue;
+    if (!(m->end_sphere[e] > 0)) continue;
     double x[3], fp[3], fm[3], h = 1e-7 * m->end_sphere[e];
     memcpy(x, n + 3 * e, sizeof x);
     for (int c = 0; c < 3; c++) {

@@ -50,12 +50,12 @@ static tsg_sim_options opts(tsg_method method, double rtol, double atol, double 
 static int run(const tsg_model *m, const tsg_sim_options *o, double *x, tsg_sim **ps) {
   tsg_sim *s = NULL;
   char err[512];
-  int st = tsg_sim_create(m, o, &s, err, sizeof err);
+  int st = (int)tsg_sim_create(m, o, &s, err, sizeof err);
   if (st) {
     fprintf(stderr, "tsg_sim_create: %s\n", err);
     return st;
   }
-  st = tsg_sim_advance(s, o->t_end);
+  st = (int)tsg_sim_advance(s, o->t_end);
   if (st) fprintf(stderr, "advance: %s\n", tsg_sim_error(s));
   tsg_sim_get_state(s, x, NULL);
   if (ps)
