@@ -3,18 +3,10 @@
  * centre of mass, energy conservation, and the refusals. */
 #include <string.h>
 
+#include "tsg_model_text.h"
 #include "tsg_test.h"
 #include "tsgflow.h"
 #include "tsgflow_statics.h"
-
-static tsg_model *load_text(const char *text) {
-  tsg_model *m = NULL;
-  char err[512] = "";
-  tsg_status st =
-      tsg_model_load_ex("payload.yaml", text, strlen(text), NULL, 0, &m, err, sizeof err);
-  if (st) fprintf(stderr, "%s\n", err);
-  return m;
-}
 
 /* Period of a bar pinned at node 1 with mass M at node 2, released at a small angle:
  * T = 2π √(I / (g (mb L/2 + M L))), I = mb L²/3 + M L². */
@@ -29,14 +21,9 @@ static double pendulum_period(const char *solver) {
            "gravity: [0, 0, -%g]\n"
            "simulation: {t_end: 12, rtol: 1e-10, atol: 1e-12, solver: %s}\n",
            L * sin(th), -L * cos(th), mb, M, g, solver);
-  tsg_model *m = load_text(text);
-  CHECK(m != NULL);
+  tsg_model *m = tsgt_load(text);
   if (!m) return 0;
-  tsg_sim_options o;
-  tsg_model_sim_options(m, &o);
-  tsg_sim *s = NULL;
-  char err[256];
-  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  tsg_sim *s = tsgt_sim(m);
   double prev = 0, tprev = 0, xyz[6], tfirst = 0, tlast = 0;
   int nz = 0;
   for (int k = 0; k <= 12000 && s; k++) {
@@ -76,14 +63,9 @@ static void test_free_bar_centre_of_mass(void) {
                      "masses: [{node: 1, mass: 0.5}, {node: 2, mass: 3}]\n"
                      "initial_velocities: [[0.1, -2, 0.3], [0.1, 3, 0.3]]\n"
                      "simulation: {t_end: 5, rtol: 1e-11, atol: 1e-12}\n";
-  tsg_model *m = load_text(text);
-  CHECK(m != NULL);
+  tsg_model *m = tsgt_load(text);
   if (!m) return;
-  tsg_sim_options o;
-  tsg_model_sim_options(m, &o);
-  tsg_sim *s = NULL;
-  char err[256];
-  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  tsg_sim *s = tsgt_sim(m);
   tsg_energy e0, e1;
   tsg_sim_get_energy(s, &e0);
   const double mt = mb + m1 + m2, w1 = (m1 + 0.5 * mb) / mt, w2 = (m2 + 0.5 * mb) / mt;
@@ -135,14 +117,9 @@ static double particle_period(const char *solver, double *centre, double *energy
   char text[1024];
   snprintf(text, sizeof text, "%ssimulation: {t_end: 10, rtol: 1e-10, atol: 1e-12, solver: %s}\n",
            hung_particle, solver);
-  tsg_model *m = load_text(text);
-  CHECK(m != NULL);
+  tsg_model *m = tsgt_load(text);
   if (!m) return 0;
-  tsg_sim_options o;
-  tsg_model_sim_options(m, &o);
-  tsg_sim *s = NULL;
-  char err[256];
-  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  tsg_sim *s = tsgt_sim(m);
   const double zeq = -1.0 - 2.5 * 9.81 / 400;
   double x[9], prev = 0, tprev = 0, tfirst = 0, tlast = 0, zmin = 1e9, zmax = -1e9;
   int nz = 0;
@@ -187,8 +164,7 @@ static void test_particle_on_a_string(void) {
 /* The same by statics: equilibrium m g/k below the rest length, one mode at √(k/m)/2π
  * along the string (the two swinging ones at √(g/l)/2π with l the string's length). */
 static void test_particle_statics(void) {
-  tsg_model *m = load_text(hung_particle);
-  CHECK(m != NULL);
+  tsg_model *m = tsgt_load(hung_particle);
   if (!m) return;
   tsg_modes_options o = tsg_default_modes_options();
   tsg_modes_result r;
@@ -231,14 +207,9 @@ static void test_moored_buoy(void) {
            "fluid: {density: %g, buoyancy: true}\n"
            "simulation: {t_end: 30, rtol: 1e-10, atol: 1e-12}\n",
            k, mass, d, rho);
-  tsg_model *m = load_text(text);
-  CHECK(m != NULL);
+  tsg_model *m = tsgt_load(text);
   if (!m) return;
-  tsg_sim_options o;
-  tsg_model_sim_options(m, &o);
-  tsg_sim *s = NULL;
-  char err[256];
-  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  tsg_sim *s = tsgt_sim(m);
   CHECK_OK(tsg_sim_advance(s, 30));
   double x[9];
   tsg_sim_get_state(s, x, NULL);

@@ -6,18 +6,26 @@
 #include <string.h>
 
 #include "fluid/fluid.h"
+#include "tsg_model_text.h"
 #include "tsg_test.h"
 #include "tsgflow.h"
 #include "tsgflow_statics.h"
 
 #define PI 3.14159265358979323846
 
-static tsg_model *load_text(const char *text) {
-  tsg_model *m = NULL;
-  char err[512] = "";
-  if (tsg_model_load_ex("surface.yaml", text, strlen(text), NULL, 0, &m, err, sizeof err))
-    fprintf(stderr, "%s\n", err);
-  return m;
+/* A vertical bar from z1, free to heave only (x and y of both ends fixed), under a free
+ * surface at z = 0. */
+static void heave_model(char *text, size_t n, double z1, double L, double mb, double d, double g,
+                        double rho) {
+  snprintf(text, n,
+           "format: tsgflow/1\n"
+           "nodes: [[0, 0, %.17g], [0, 0, %.17g]]\n"
+           "bars: [{nodes: [1, 2], mass: %g, diameter: %g}]\n"
+           "constraints: [{fix: 1, axes: [x, y]}, {fix: 2, axes: [x, y]}]\n"
+           "gravity: [0, 0, -%g]\n"
+           "fluid: {density: %g, viscosity: 1e-3, surface: 0}\n"
+           "simulation: {t_end: 20, rtol: 1e-10, atol: 1e-12}\n",
+           z1, z1 + L, mb, d, g, rho);
 }
 
 /* A vertical bar, free to heave only (x, y of both ends fixed), started 5 cm below its
@@ -27,23 +35,10 @@ static void test_heave(void) {
   const double L = 2.0, d = 0.1, mb = 5.0, rho = 1000, g = 9.81, A = PI * d * d / 4;
   const double draft = mb / (rho * A), z1 = -draft - 0.05;
   char text[1024];
-  snprintf(text, sizeof text,
-           "format: tsgflow/1\n"
-           "nodes: [[0, 0, %.17g], [0, 0, %.17g]]\n"
-           "bars: [{nodes: [1, 2], mass: %g, diameter: %g}]\n"
-           "constraints: [{fix: 1, axes: [x, y]}, {fix: 2, axes: [x, y]}]\n"
-           "gravity: [0, 0, -%g]\n"
-           "fluid: {density: %g, viscosity: 1e-3, surface: 0}\n"
-           "simulation: {t_end: 20, rtol: 1e-10, atol: 1e-12}\n",
-           z1, z1 + L, mb, d, g, rho);
-  tsg_model *m = load_text(text);
-  CHECK(m != NULL);
+  heave_model(text, sizeof text, z1, L, mb, d, g, rho);
+  tsg_model *m = tsgt_load(text);
   if (!m) return;
-  tsg_sim_options o;
-  tsg_model_sim_options(m, &o);
-  tsg_sim *s = NULL;
-  char err[256];
-  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  tsg_sim *s = tsgt_sim(m);
   double x[6], prev = -0.05, tprev = 0, tfirst = 0, tlast = 0, zmin = 1e9, zmax = -1e9;
   int nz = 0;
   tsg_energy e0, e;
@@ -94,14 +89,9 @@ static void test_hinged_bar(void) {
            "fluid: {density: %g, viscosity: 1e-3, surface: 0}\n"
            "simulation: {t_end: 60, rtol: 1e-9, atol: 1e-11}\n",
            -h, L * cos(th0), -h + L * sin(th0), mb, d, rho);
-  tsg_model *m = load_text(text);
-  CHECK(m != NULL);
+  tsg_model *m = tsgt_load(text);
   if (!m) return;
-  tsg_sim_options o;
-  tsg_model_sim_options(m, &o);
-  tsg_sim *s = NULL;
-  char err[256];
-  CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+  tsg_sim *s = tsgt_sim(m);
   CHECK_OK(tsg_sim_advance(s, 60));
   double x[6];
   tsg_sim_get_state(s, x, NULL);
@@ -166,14 +156,9 @@ static void test_pile_reactions(void) {
              "        coefficients: {pressure: 0, tangential: 0}}\n"
              "simulation: {t_end: 4, solver: %s}\n",
              -hp, d, g, rho, H, Tw, solvers[sv]);
-    tsg_model *m = load_text(text);
-    CHECK(m != NULL);
+    tsg_model *m = tsgt_load(text);
     if (!m) return;
-    tsg_sim_options o;
-    tsg_model_sim_options(m, &o);
-    tsg_sim *s = NULL;
-    char err[256];
-    CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
+    tsg_sim *s = tsgt_sim(m);
     CHECK_OK(tsg_sim_advance(s, 0.75 * Tw));
     double tc[6];
     int n = 0;
@@ -196,8 +181,7 @@ static void test_pile_reactions(void) {
 }
 
 static int equilibrium_of(const char *text, tsg_equilibrium_result *r) {
-  tsg_model *m = load_text(text);
-  CHECK(m != NULL);
+  tsg_model *m = tsgt_load(text);
   if (!m) return -1;
   tsg_equilibrium_options o = tsg_default_equilibrium_options();
   char err[256] = "";
@@ -291,16 +275,8 @@ static void test_heave_statics(void) {
   const double L = 2.0, d = 0.1, mb = 5.0, rho = 1000, g = 9.81, A = PI * d * d / 4;
   const double draft = mb / (rho * A), z1 = -draft - 0.3;
   char text[1024];
-  snprintf(text, sizeof text,
-           "format: tsgflow/1\n"
-           "nodes: [[0, 0, %.17g], [0, 0, %.17g]]\n"
-           "bars: [{nodes: [1, 2], mass: %g, diameter: %g}]\n"
-           "constraints: [{fix: 1, axes: [x, y]}, {fix: 2, axes: [x, y]}]\n"
-           "gravity: [0, 0, -%g]\n"
-           "fluid: {density: %g, viscosity: 1e-3, surface: 0}\n",
-           z1, z1 + L, mb, d, g, rho);
-  tsg_model *m = load_text(text);
-  CHECK(m != NULL);
+  heave_model(text, sizeof text, z1, L, mb, d, g, rho);
+  tsg_model *m = tsgt_load(text);
   if (!m) return;
   tsg_modes_options o = tsg_default_modes_options();
   tsg_modes_result r;
