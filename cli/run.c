@@ -138,7 +138,8 @@ typedef struct {
   tsg_output *w;
   tsg_sim_options o;
   tsg_output_options out;
-  double dt; /* output interval, s */
+  tsg_output_format fmt_used; /* the format the writer chose */
+  double dt;                  /* output interval, s */
   tsg_model_info info;
   run_resume rr;
   char *ever; /* per string: slack at some output row */
@@ -339,6 +340,7 @@ static int open_outputs(run_ctx *c) {
            "trajectory.csv (--output-format csv keeps CSV)\n",
            cols, TSG_OUTPUT_AUTO_COLUMNS, tsg_output_main_file(c->w));
   c->rows = tsg_output_rows(c->w);
+  c->fmt_used = tsg_output_format_used(c->w);
   return 0;
 }
 
@@ -464,6 +466,9 @@ static int write_summary(run_ctx *c, tsg_run_summary *sum, double *ten, int *sla
   sum->t_reached = c->t_done;
   sum->wall_seconds = c->wall;
   sum->rows = (int)c->rows;
+  sum->output_format = c->fmt_used;
+  sum->output_quantities = c->out.quantities;
+  sum->output_vtk = c->out.vtk;
   return tsg_run_summary_write(cli_rundir_keep(c->rd, "summary.json"), sum) == TSG_OK ? 0 : -1;
 }
 

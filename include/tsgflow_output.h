@@ -172,6 +172,9 @@ typedef struct {
   const int *slack;    ///< their 1-based numbers
   int n_ever_slack;    ///< strings that went slack at some output time
   const int *ever_slack;
+  tsg_output_format output_format; ///< the format written (TSG_FORMAT_AUTO: not reported)
+  unsigned output_quantities;      ///< TSG_Q_* bits recorded
+  int output_vtk;                  ///< nonzero: VTK frames were written too
 } tsg_run_summary;
 
 /// Write summary.json atomically (temporary file, then rename).

@@ -247,6 +247,12 @@ static int summary_fill(FILE *f, void *ctx) {
   fputs(",\n", f);
   jenergy(f, "energy_initial", e0);
   jenergy(f, "energy_final", e1);
+  if (s->output_format) {
+    fprintf(f, "  \"output\": {\"format\": \"%s\", \"quantities\": [", s->output_format);
+    for (int k = 0; k < s->n_output_q; k++)
+      fprintf(f, "%s\"%s\"", k ? ", " : "", s->output_q[k]);
+    fprintf(f, "], \"vtk\": %s},\n", s->output_vtk ? "true" : "false");
+  }
   fputs("  \"units\": {\"time\": \"s\", \"length\": \"m\", \"energy\": \"J\"}\n}\n", f);
   return ferror(f) ? -1 : 0;
 }

@@ -32,6 +32,10 @@ typedef struct {
   const int *slack;    ///< their 1-based numbers
   int n_ever_slack;    ///< strings that went slack at some output time
   const int *ever_slack;
+  const char *output_format; ///< "csv" or "hdf5" (NULL: no "output" entry)
+  const char *output_q[16];  ///< names of the recorded quantities
+  int n_output_q;
+  int output_vtk;
 } tsgi_summary;
 
 /// Write summary.json atomically (temporary file then rename). When the disk is full (or

@@ -31,6 +31,13 @@ tsg_status tsg_run_summary_write(const char *path, const tsg_run_summary *s) {
   t.slack = s->slack;
   t.n_ever_slack = s->n_ever_slack;
   t.ever_slack = s->ever_slack;
+  if (s->output_format != TSG_FORMAT_AUTO) {
+    t.output_format = tsg_format_name(s->output_format);
+    for (int k = 0; k < TSGO_NQ && t.n_output_q < 16; k++)
+      if (s->output_quantities & tsgo_quantities[k].bit)
+        t.output_q[t.n_output_q++] = tsgo_quantities[k].name;
+    t.output_vtk = s->output_vtk;
+  }
   return tsgi_summary_write(path, &t) ? TSG_ERR_IO : TSG_OK;
 }
 
