@@ -44,6 +44,9 @@ static void print_summary(const char *path, const tsg_model *m) {
   if (fl.enabled)
     printf("               density %g kg/m^3, viscosity %g Pa*s, velocity [%g, %g, %g] m/s\n",
            fl.density, fl.viscosity, fl.velocity[0], fl.velocity[1], fl.velocity[2]);
+  if (fl.enabled && fl.has_surface)
+    printf("               free surface at z = %g m%s, buoyancy %s\n", fl.surface,
+           fl.flow == TSG_FLOW_WAVE ? " (+ the wave)" : "", fl.buoyancy ? "on" : "off");
   printf("  gravity      [%g, %g, %g] m/s^2\n", g[0], g[1], g[2]);
   printf("  ground       %s\n", gr.enabled ? "on" : "none");
 }
