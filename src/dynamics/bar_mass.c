@@ -15,7 +15,7 @@ tsgi_bar_mass tsgi_model_bar_mass(const tsg_model *m, int i, const double *n, do
             (with_fluid ? tsgi_fluid_sphere_added_mass(m, t, 2 * i + e, n1 + 3 * e) : 0.0);
   tsgi_bar_mass M = tsgi_bar_mass_rigid(m->mb[i], me[0], me[1]);
   if (!with_fluid) return M;
-  tsgi_wet w = {1.0, 0.0, 1.0 / 12.0};
+  tsgi_wet w = {1.0, 0.0, 1.0 / 12.0, 0.0, 0};
   if (m->fluid.has_surface) {
     double b[3], r[3];
     for (int k = 0; k < 3; k++) {

@@ -397,7 +397,7 @@ static tsg_status alloc_bars(tsgi_dyn *d) {
   d->pinv = calloc((size_t)d->m->npart + 1, sizeof(double));
   if (!d->M || !d->minv || !d->wet || !d->pinv) return TSG_ERR_NOMEM;
   for (int i = 0; i < d->nb; i++)
-    d->wet[i] = (tsgi_wet){1.0, 0.0, 1.0 / 12.0};
+    d->wet[i] = (tsgi_wet){1.0, 0.0, 1.0 / 12.0, 0.0, 0};
   return TSG_OK;
 }
 

@@ -71,11 +71,14 @@ void tsgi_fluid_wet(const tsg_fluid_def *f, const double g[3], double t, const d
   const double h1 = height_at(f, g, t, r, b, -0.5), h2 = height_at(f, g, t, r, b, 0.5);
   double sa = -0.5, sb = 0.5;
   if (h1 > 0 && h2 > 0) {
-    *w = (tsgi_wet){0.0, 0.0, 0.0}; /* dry */
+    *w = (tsgi_wet){0.0, 0.0, 0.0, 0.0, 0}; /* dry */
     return;
   }
+  w->side = 0;
   if (h1 > 0 || h2 > 0) {
     double s = crossing(f, g, t, r, b, h1, h2);
+    w->s_cross = s;
+    w->side = h1 <= 0 ? 1 : -1;
     if (h1 <= 0)
       sb = s; /* the base end n1 is wetted */
     else
@@ -131,7 +134,7 @@ static void seg_point(const tsgi_wet *wt, double l, int half, int q, double *s, 
   *w = h * gauss4_w[q] * l;
 }
 
-static const tsgi_wet whole_bar = {1.0, 0.0, 1.0 / 12.0};
+static const tsgi_wet whole_bar = {1.0, 0.0, 1.0 / 12.0, 0.0, 0};
 
 /* Strip theory (beyond the paper): drag and Taylor friction per unit length from the
  * local relative velocity at points along the (wetted) bar, integrated to a force at the
@@ -241,6 +244,47 @@ static void wetted_centre_forces(const tsg_fluid_def *f, const tsgi_fluid_bar_in
   v3_add(m, rot, T);
 }
 
+/* The added-mass force of a changing wetted length (docs/physics.md): with the fluid's
+ * kinetic energy T_f = ½ q̇ᵀ M_f(q) q̇ over the wetted part, Lagrange's −d/dt(∂T_f/∂q̇) +
+ * ∂T_f/∂q beyond what the mass matrix and the cross-flow terms hold at a fixed wetted
+ * length is, with the crossing point s* (σ = +1 wetted below it, −1 above), its rate ṡ*,
+ * m' = mA/l and u* the relative normal velocity of the section there, a force at s*:
+ *   F* = −σ m' l (ṡ* u* + ½ ‖u*‖² ∇h/h_s),   h(s) = z(s) − ζ(x(s), t),
+ * ∇h = (−∂ζ/∂x, 0, 1) and h_s = ∂h/∂s. Its power is −½ σ m' l ṡ* ‖u*‖² in still water: minus
+ * the kinetic energy given to (or taken back from) the section entering (leaving) the
+ * water, so that bars + fluid keep their energy in an ideal fluid. */
+static void wetting_force(const tsg_fluid_def *f, const double g[3], double t,
+                          const tsgi_fluid_bar_in *in, const tsgi_wet *w, double fR[3],
+                          double tauR[3]) {
+  const double s = w->s_cross, mpl = in->mA; /* m' l */
+  double x[3], xd[3], u[3], vr[3], un[3], grad[3] = {0, 0, 1}, zt = 0;
+  for (int k = 0; k < 3; k++) {
+    x[k] = in->r[k] + s * in->b[k];
+    xd[k] = in->rd[k] + s * in->bd[k];
+  }
+  if (f->flow == TSG_FLOW_WAVE) { /* ζ = Z + a cos(kx − ωt) */
+    double om, kw, a;
+    wave_params(f, g, &om, &kw, &a);
+    const double sn = sin(kw * x[0] - om * t);
+    grad[0] = a * kw * sn; /* −∂ζ/∂x */
+    zt = a * om * sn;      /* ∂ζ/∂t */
+  }
+  const double hs = v3_dot(grad, in->b);
+  if (!(fabs(hs) > 1e-12 * sqrt(1.0 / in->inv_l2))) return; /* lying along the surface */
+  const double sdot = -(v3_dot(grad, xd) - zt) / hs;
+  tsgi_fluid_velocity(f, g, x, t, u, NULL);
+  v3_sub(xd, u, vr);
+  v3_perp(in->b, in->inv_l2, vr, un);
+  double F[3], arm[3], m[3];
+  v3_scale(un, -w->side * mpl * sdot, F);
+  v3_axpy(-w->side * mpl * 0.5 * v3_dot(un, un) / hs, grad, F);
+  v3_add(fR, F, fR);
+  v3_scale(in->b, s, arm);
+  v3_cross(arm, F, m);
+  v3_add(tauR, m, tauR);
+  if (in->q_axial) *in->q_axial += s * v3_dot(in->b, F) * sqrt(in->inv_l2);
+}
+
 /* A bar under a free surface (docs/physics.md): every fluid force acts on the wetted
  * segment only, at its centre (or integrated over it in strip theory). */
 static void wetted_bar(const tsg_fluid_def *f, const double g[3], double t,
@@ -282,6 +326,7 @@ static void wetted_bar(const tsg_fluid_def *f, const double g[3], double t,
   v3_add(tauR, m, tauR);
   v3_add(tauR, Ta, tauR);
   if (f->flow == TSG_FLOW_WAVE) wave_inertia(f, g, t, in, w, fR, tauR);
+  if (w->side && in->mA > 0) wetting_force(f, g, t, in, w, fR, tauR);
 }
 
 void tsgi_fluid_bar(const tsg_fluid_def *f, const double g[3], double t,

@@ -16,6 +16,9 @@ void tsgi_fluid_velocity(const tsg_fluid_def *f, const double g[3], const double
 /// whole bar is wetted, phi = 0 when it is dry).
 typedef struct {
   double phi, sc, s2;
+  double s_cross; ///< where the bar crosses the surface (when side != 0)
+  int side;       ///< +1: wetted from the base n1 to s_cross; −1: from s_cross to n2; 0: no
+                  ///< crossing
 } tsgi_wet;
 
 /// z of the free surface above (x, y) at time t: surface + the wave elevation η.

@@ -244,6 +244,47 @@ static void test_floating_statics(void) {
   }
 }
 
+/* In an ideal fluid (no drag, no buoyancy, no gravity) a bar tumbling through the surface
+ * keeps bars + fluid kinetic energy: the force of the changing wetted length (the sections
+ * entering and leaving the water) balances what the wetted added mass gains and loses. */
+static void test_ideal_crossing_books(void) {
+  const char *text = "format: tsgflow/1\n"
+                     "nodes: [[-0.6, 0, -0.5], [0.6, 0.2, 0.4]]\n"
+                     "bars: [{nodes: [1, 2], mass: 2, diameter: 0.1}]\n"
+                     "initial_velocities: [[0.3, 0.2, -0.9], [-1.15, 0.8, 0.9]]\n"
+                     "fluid: {surface: 0, buoyancy: false,\n"
+                     "        coefficients: {pressure: 0, tangential: 0}}\n"
+                     "simulation: {t_end: 3, rtol: 1e-11, atol: 1e-13}\n";
+  tsg_model *m = tsgt_load(text);
+  if (!m) return;
+  tsg_sim *s = tsgt_sim(m);
+  if (!s) {
+    tsg_model_destroy(&m);
+    return;
+  }
+  tsg_energy e;
+  tsg_sim_get_energy(s, &e);
+  const double E0 = e.kinetic + e.fluid_kinetic;
+  double worst = 0, wmin = 1, wmax = 0, x[6];
+  for (int k = 1; k <= 300; k++) {
+    CHECK_OK(tsg_sim_advance(s, 0.01 * k));
+    tsg_sim_get_energy(s, &e);
+    tsg_sim_get_state(s, x, NULL);
+    double zlo = fmin(x[2], x[5]), zhi = fmax(x[2], x[5]);
+    double wet = zhi > zlo ? fmax(0, fmin(1, -zlo / (zhi - zlo))) : (zlo < 0);
+    wmin = fmin(wmin, wet), wmax = fmax(wmax, wet);
+    worst = fmax(worst, fabs(e.kinetic + e.fluid_kinetic - E0));
+  }
+  MEASURE("ideal fluid, bar through the surface: energy (J)", E0);
+  MEASURE("largest change of bar + fluid kinetic energy (J)", worst);
+  MEASURE("wetted fraction seen: min", wmin);
+  MEASURE("wetted fraction seen: max", wmax);
+  CHECK(wmax - wmin > 0.3); /* the wetted length did change */
+  CHECK(worst < 1e-7 * E0);
+  tsg_sim_destroy(&s);
+  tsg_model_destroy(&m);
+}
+
 /* Above the surface there is no fluid: a bar wholly in the air gets no force, and the
  * buoyancy of a bar that is half wetted is half the full one, at the wetted centroid. */
 static void test_dry_and_half(void) {
@@ -306,6 +347,7 @@ int main(void) {
   RUN(test_pile);
   RUN(test_pile_reactions);
   RUN(test_floating_statics);
+  RUN(test_ideal_crossing_books);
   RUN(test_dry_and_half);
   return TSG_TEST_DONE();
 }
