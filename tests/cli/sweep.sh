@@ -57,7 +57,7 @@ printf 'format: tsgflow-sweep/1\nmodel: prism.yaml\nmode: list\nparameters: {bar
 [ $? -eq 2 ] && grep -q "^$W/bad.yaml: error: parameters: mode list zips the lists" "$W/err" || die "bad sweep: $(cat "$W/err")"
 
 # SIGKILL mid-way, then the rerun: only the unfinished cases run again
-sed -e 's/t_end: 0.2/t_end: 1.5/' "$W/grid.yaml" >"$W/long.yaml"
+sed -e 's/t_end: 0.2/t_end: 30/' "$W/grid.yaml" >"$W/long.yaml"
 "$BIN" sweep "$W/long.yaml" -o "$W/long" -j 2 >/dev/null 2>&1 &
 pid=$!
 for _ in $(seq 100); do
