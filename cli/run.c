@@ -347,10 +347,13 @@ static int open_outputs(run_ctx *c) {
 static void print_header(const run_ctx *c) {
   const tsg_model_info *i = &c->info;
   if (c->a->quiet) return;
-  printf("tsgflow run: %s: %d bars, %d strings, %d nodes, %d constraint rows, %d dof; "
+#define PLURAL(n) ((n) == 1 ? "" : "s")
+  printf("tsgflow run: %s: %d bar%s, %d string%s, %d node%s, %d constraint row%s, %d dof; "
          "%s, rtol %g, atol %g, to t = %g s\n",
-         c->a->model, i->bars, i->strings, i->nodes, i->constraint_rows, i->dof,
+         c->a->model, i->bars, PLURAL(i->bars), i->strings, PLURAL(i->strings), i->nodes,
+         PLURAL(i->nodes), i->constraint_rows, PLURAL(i->constraint_rows), i->dof,
          tsg_method_name(c->o.method), c->o.rtol, c->o.atol, c->o.t_end);
+#undef PLURAL
   fflush(stdout);
 }
 
