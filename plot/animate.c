@@ -22,14 +22,21 @@ static void project(const double *p, char view, double *u, double *v) {
     *v = p[2] + 0.40824829046386302 * (p[0] + p[1]) * -0.5;
 }
 
-/* Limits that frame every row, with 5 % margin and at least 1 cm, equal scales. */
-static void frame_limits(const tsg_results *r, char view, double lim[4]) {
+/* Limits that frame every row (and a free surface's still level in the side views), with
+ * 5 % margin and at least 1 cm, equal scales. */
+static void frame_limits(const tsg_model *m, const tsg_results *r, char view, double lim[4]) {
   lim[0] = lim[2] = INFINITY, lim[1] = lim[3] = -INFINITY;
   for (long k = 0; k < (long)r->rows * r->nodes; k++) {
     double u, v;
     project(r->xyz + 3 * k, view, &u, &v);
     lim[0] = fmin(lim[0], u), lim[1] = fmax(lim[1], u);
     lim[2] = fmin(lim[2], v), lim[3] = fmax(lim[3], v);
+  }
+  tsg_fluid_def fl;
+  tsg_model_get_fluid(m, &fl);
+  if (fl.enabled && fl.has_surface && (view == 'x' || view == 'y')) {
+    const double a = fl.flow == TSG_FLOW_WAVE ? 0.5 * fl.wave_height : 0.0;
+    lim[2] = fmin(lim[2], fl.surface - a), lim[3] = fmax(lim[3], fl.surface + a);
   }
   double cu = 0.5 * (lim[0] + lim[1]), cv = 0.5 * (lim[2] + lim[3]);
   double h = fmax(0.5 * fmax(lim[1] - lim[0], lim[3] - lim[2]) * 1.05, 0.01);
@@ -70,6 +77,27 @@ static void draw_surface(const tsg_model *m, double t, char view, const double l
   plcol0(9), plwidth(2), plline(NS, u, v);
 }
 
+/* Nodes on no bar (particles) as filled dots. */
+static void draw_particles(const tsg_model *m, const tsg_results *r, int k, char view) {
+  tsg_model_info info;
+  tsg_model_get_info(m, &info);
+  if (!info.particles) return;
+  const double *x = r->xyz + 3 * (size_t)k * (size_t)r->nodes;
+  for (int i = 0; i < r->nodes; i++) {
+    int on_bar = 0;
+    for (int b = 0; b < info.bars && !on_bar; b++) {
+      tsg_bar_def bd;
+      tsg_model_get_bar(m, b, &bd);
+      on_bar = bd.nodes[0] == r->node_ids[i] || bd.nodes[1] == r->node_ids[i];
+    }
+    if (on_bar) continue;
+    double uu, vv;
+    project(x + 3 * i, view, &uu, &vv);
+    PLFLT u = uu, v = vv;
+    plcol0(15), plssym(0.0, 2.0), plpoin(1, &u, &v, 17), plssym(0.0, 1.0);
+  }
+}
+
 static void draw_frame(const tsg_model *m, const tsg_results *r, int k, char view,
                        const double lim[4], double tmax) {
   tsg_model_info info;
@@ -104,6 +132,7 @@ static void draw_frame(const tsg_model *m, const tsg_results *r, int k, char vie
     tsg_model_get_bar(m, b, &bd);
     draw_member(r, k, bd.nodes, view);
   }
+  draw_particles(m, r, k, view);
   char label[64];
   tsg_snprintf(label, sizeof label, "t = %.3f s", r->t[k]);
   plcol0(15);
@@ -114,7 +143,7 @@ tsg_status tsg_plot_animation_frames(const tsg_model *m, const tsg_results *r, c
                                      char view, int width, int height, char *err, size_t n) {
   if (!m || !r || !pattern || r->rows < 1) return tsgp_errf(err, n, TSG_ERR_ARG, "no rows");
   double lim[4], tmax = 0;
-  frame_limits(r, view, lim);
+  frame_limits(m, r, view, lim);
   for (long i = 0; r->tension && i < (long)r->rows * r->strings; i++)
     tmax = fmax(tmax, r->tension[i]);
   char geo[64];

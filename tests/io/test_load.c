@@ -93,6 +93,7 @@ static const struct {
 } example_sizes[] = {
     {"double-pendulum.yaml", {3, 2, 0, 1, 4, 6, 4, 6, 0}},
     {"features.yaml", {6, 3, 4, 3, 6, 8, 7, 10, 0}},
+    {"moored-buoy.yaml", {3, 1, 1, 2, 2, 6, 3, 3, 1}},
     {"prism.yaml", {6, 3, 9, 3, 6, 9, 6, 9, 0}},
     {"single-bar.yaml", {2, 1, 0, 0, 2, 0, 5, 6, 0}},
 };
