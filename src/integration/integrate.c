@@ -30,6 +30,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "core/vec3.h"
+#include "integration/nvec_fast.h"
 
 /* Krylov vectors of bdf's SPGMR (restarts: none; CVODE's default tolerance 0.05) */
 #define BDF_MAXL 20
@@ -635,6 +636,8 @@ tsg_status tsg_sim_create(const tsg_model *m, const tsg_sim_options *opt, tsg_si
     s->y = N_VNew_Serial(s->ny, s->ctx);
     s->yout = N_VNew_Serial(s->ny, s->ctx);
     if (!s->y || !s->yout) st = TSG_ERR_NOMEM;
+    tsgi_nvec_fast(s->y); /* the integrators' work vectors are clones of s->y */
+    tsgi_nvec_fast(s->yout);
   }
   if (!st && tsgi_method_is_fixed(s->o.method)) st = tsgi_fixed_alloc(s);
   if (!st) st = tsgi_dense_alloc(s);
