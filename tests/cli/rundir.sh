@@ -41,7 +41,7 @@ ok grep -q "the input file in.yaml itself" link.err
 ok test "$(md5sum < in.yaml)" = "$want"
 
 # ---- 2. one writer at a time --------------------------------------------------------------
-"$bin" run "$prism" -o W --t-end 30 --quiet 2> W1.err & pid=$!
+"$bin" run "$prism" -o W --t-end 3000 --quiet 2> W1.err & pid=$! # killed below: it must outlast the checks
 for i in $(seq 1 200); do [ -f W/trajectory.csv ] && break; sleep 0.05; done
 # the directory says it is in progress, with the model's identity and the writer
 ok grep -q '"status": "running"' W/summary.json
