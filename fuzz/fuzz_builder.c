@@ -159,6 +159,14 @@ static void op_add_load(state *S, reader *r) {
   if (!FUZZ_STATUS(tsg_model_add_load(S->m, node, f))) S->loads++;
 }
 
+/* A point mass: at a bar end, on a node on no bar (a particle), or on no node at all. */
+static void op_add_mass(state *S, reader *r) {
+  tsg_mass_def pm = {rd_node(r, S->nodes), rd_double(r), 0.0};
+  if (rd_u8(r) & 1) pm.diameter = rd_double(r);
+  if (S->loads >= FUZZ_MAX_LOADS) return;
+  if (!FUZZ_STATUS(tsg_model_add_mass(S->m, &pm))) S->loads++;
+}
+
 static void op_velocity(state *S, reader *r) {
   int node = rd_node(r, S->nodes);
   double v[3];
@@ -206,6 +214,11 @@ static void op_fluid(state *S, reader *r) {
   if (f2 & 32) fl.wave_period = rd_double(r);
   if (f2 & 64) fl.wave_depth_z0 = rd_double(r);
   if (f2 & 128) fl.strip = 1;
+  unsigned f3 = rd_u8(r); /* a free surface, with its level and the wave's still level */
+  fl.has_surface = (f3 & 1) != 0;
+  if (f3 & 2) fl.surface = rd_double(r);
+  if (f3 & 4) fl.wave_depth_z0 = fl.surface;
+  if (f3 & 8) fl.added_mass_model = (tsg_added_mass_model)rd_enum(r, 4, 0);
   FUZZ_STATUS(tsg_model_set_fluid(S->m, &fl));
 }
 
@@ -253,7 +266,7 @@ static void op_finalize(state *S) {
   FUZZ_ASSERT(st == TSG_ERR_INPUT || st == TSG_ERR_NOMEM);
   if (st == TSG_ERR_INPUT) {
     FUZZ_ASSERT(tsg_model_error(S->m)[0] != 0);
-    FUZZ_ASSERT((int)kind >= (int)TSG_ITEM_NONE && (int)kind <= (int)TSG_ITEM_SIMULATION);
+    FUZZ_ASSERT((int)kind >= (int)TSG_ITEM_NONE && (int)kind <= (int)TSG_ITEM_MASS);
   }
   tsg_model_info info;
   FUZZ_ASSERT(FUZZ_STATUS(tsg_model_get_info(S->m, &info)) == TSG_ERR_STATE);
@@ -557,7 +570,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       op_add_constraint(&S, &r);
       break;
     case 5:
-      op_add_load(&S, &r);
+      if (rd_u8(&r) & 1)
+        op_add_load(&S, &r);
+      else
+        op_add_mass(&S, &r);
       break;
     case 6:
       op_velocity(&S, &r);
