@@ -383,12 +383,8 @@ static tsg_status alloc_bars(tsgi_dyn *d) {
     d->mA12[i] = d->m->mA[i] / 12.0;
   }
   if (!(d->fixed_bar = calloc(nb, 1))) return TSG_ERR_NOMEM;
-  for (int i = 0; i < d->nb; i++) {
-    int free_coords = 0;
-    for (int k = 0; k < 6; k++)
-      free_coords += d->m->coord_class[6 * i + k] >= 0;
-    d->fixed_bar[i] = free_coords == 0;
-  }
+  for (int i = 0; i < d->nb; i++)
+    d->fixed_bar[i] = (unsigned char)tsgi_bar_fully_fixed(d->m, i);
   d->general = d->m->general_mass;
   if (!d->general) return TSG_OK;
   d->M = calloc(nb, sizeof *d->M);

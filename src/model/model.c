@@ -989,12 +989,8 @@ tsg_status tsg_model_get_info(const tsg_model *m, tsg_model_info *info) {
   info->bar_end_nodes = 2 * m->nb;
   info->constraint_rows = m->np;
   int fixed_bars = 0; /* both ends fixed: six rows, but five degrees of freedom taken */
-  for (int i = 0; i < m->nb; i++) {
-    int free_coords = 0;
-    for (int k = 0; k < 6; k++)
-      free_coords += m->coord_class[6 * i + k] >= 0;
-    fixed_bars += free_coords == 0;
-  }
+  for (int i = 0; i < m->nb; i++)
+    fixed_bars += tsgi_bar_fully_fixed(m, i);
   info->dof = 5 * m->nb + 3 * m->npart - m->np + fixed_bars;
   info->particles = m->npart;
   info->coordinates = m->nr;

@@ -100,6 +100,14 @@ struct tsg_model {
   double *v0; /* ncoord: initial bar-end velocities */
 };
 
+/* Nonzero when all six coordinates of bar i are fixed (a pile, an anchor): its fixing rows
+   and its length constraint are redundant by one. */
+static inline int tsgi_bar_fully_fixed(const tsg_model *m, int i) {
+  for (int k = 0; k < 6; k++)
+    if (m->coord_class[6 * i + k] >= 0) return 0;
+  return 1;
+}
+
 /* Set the model's error (printf-like). Returns TSG_ERR_INPUT. */
 tsg_status tsgi_model_fail(tsg_model *m, tsg_item_kind kind, int index, const char *field,
                            const char *fmt, ...)
