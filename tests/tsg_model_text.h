@@ -7,6 +7,7 @@
 
 #include "tsg_test.h"
 #include "tsgflow.h"
+#include "tsgflow_statics.h"
 
 /* The model of @p text (named "test.yaml" in messages), or NULL with the error printed. */
 static inline tsg_model *tsgt_load(const char *text) {
@@ -27,5 +28,14 @@ static inline tsg_sim *tsgt_sim(const tsg_model *m) {
   CHECK_OK(tsg_sim_create(m, &o, &s, err, sizeof err));
   if (!s) fprintf(stderr, "%s\n", err);
   return s;
+}
+/* The modes of @p m about its equilibrium into @p r; 0 when found (free r then). */
+static inline int tsgt_modes(const tsg_model *m, tsg_modes_result *r) {
+  tsg_modes_options o = tsg_default_modes_options();
+  char err[256] = "";
+  tsg_status st = tsg_modes(m, &o, r, err, sizeof err);
+  CHECK_OK(st);
+  if (st) fprintf(stderr, "%s\n", err);
+  return st ? -1 : 0;
 }
 #endif

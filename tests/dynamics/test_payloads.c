@@ -166,13 +166,8 @@ static void test_particle_on_a_string(void) {
 static void test_particle_statics(void) {
   tsg_model *m = tsgt_load(hung_particle);
   if (!m) return;
-  tsg_modes_options o = tsg_default_modes_options();
   tsg_modes_result r;
-  char err[256] = "";
-  tsg_status st = tsg_modes(m, &o, &r, err, sizeof err);
-  CHECK_OK(st);
-  if (st) fprintf(stderr, "%s\n", err);
-  if (!st) {
+  if (!tsgt_modes(m, &r)) {
     const double stretch = 2.5 * 9.81 / 400, l = 1.0 + stretch, PI = 3.14159265358979;
     MEASURE("statics: particle z + l0 + m g/k (m)", r.xyz[8] + l);
     CHECK_NEAR(r.xyz[8], -l, 1e-9);

@@ -319,13 +319,8 @@ static void test_heave_statics(void) {
   heave_model(text, sizeof text, z1, L, mb, d, g, rho);
   tsg_model *m = tsgt_load(text);
   if (!m) return;
-  tsg_modes_options o = tsg_default_modes_options();
   tsg_modes_result r;
-  char err[256] = "";
-  tsg_status st = tsg_modes(m, &o, &r, err, sizeof err);
-  CHECK_OK(st);
-  if (st) fprintf(stderr, "%s\n", err);
-  if (!st) {
+  if (!tsgt_modes(m, &r)) {
     MEASURE("statics: equilibrium z of the lower end + draft (m)", r.xyz[2] + draft);
     CHECK_NEAR(r.xyz[2], -draft, 1e-9);
     CHECK(r.count >= 1);
