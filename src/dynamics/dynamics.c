@@ -451,16 +451,13 @@ static void bar_accel(const tsgi_dyn *d, int i, const double *Fr, const double *
   }
 }
 
-/* G = M⁻¹ D of bar i as its four 3×3 blocks (n1 n1, n1 n2, n2 n1, n2 n2; row-major, 36
- * values) followed by their negatives: with bb = b bᵀ/l², h = I − bb, a = 1/(mb + mA),
- * c = 1/mb, G_same = c bb + 4 a h and G_other = c bb − 2 a h. */
 /* A bar with all six coordinates fixed: its six fixing rows and its length constraint are
  * redundant, and G (which moves no end apart along the bar) would make S singular. Such a
  * bar does not move whatever G is, so it takes the unconstrained M⁻¹ instead: G plus, along
  * the bar, the nodal inverse of [[a, g], [g, c]] less its constrained part (1/a)[[1, 1],
  * [1, 1]]. Its reactions then split the axial load by the bar's mass (the split is
  * statically indeterminate). */
-static void fixed_bar_compliance(const tsgi_dyn *d, int i, double G[72]) {
+static void fixed_bar_compliance(const tsgi_dyn *d, int i, double G[36]) {
   const double *b = d->b + 3 * i, il2 = d->inv_l2[i];
   double a = d->m->mb[i], g = 0, c = a / 12.0;
   if (d->general) a = d->M[i].ax.a, g = d->M[i].ax.g, c = d->M[i].ax.c;
@@ -477,7 +474,10 @@ static void fixed_bar_compliance(const tsgi_dyn *d, int i, double G[72]) {
     }
 }
 
-static void bar_G_blocks(const tsgi_dyn *d, int i, double G[72]) {
+/* G = M⁻¹ D of bar i as its four 3×3 blocks (n1 n1, n1 n2, n2 n1, n2 n2; row-major, 36
+ * values; the assembly takes codes 36.. as their negatives): with bb = b bᵀ/l², h = I − bb,
+ * a = 1/(mb + mA), c = 1/mb, G_same = c bb + 4 a h and G_other = c bb − 2 a h. */
+static void bar_G_blocks(const tsgi_dyn *d, int i, double G[36]) {
   const double *b = d->b + 3 * i;
   const double il2 = d->inv_l2[i], a = d->inv_mt[i], c = d->inv_mb[i];
   for (int r = 0; r < 3; r++)
@@ -488,8 +488,6 @@ static void bar_G_blocks(const tsgi_dyn *d, int i, double G[72]) {
       G[9 + 3 * r + k] = G[9 + 3 * k + r] = G[18 + 3 * r + k] = G[18 + 3 * k + r] = other;
     }
   if (d->fixed_bar[i]) fixed_bar_compliance(d, i, G);
-  for (int k = 0; k < 36; k++)
-    G[36 + k] = -G[k];
 }
 
 /* ---- general bars (bar_mass.h): point masses, partial wetting ---------------------- */
@@ -530,7 +528,7 @@ static void bar_accel_general(const tsgi_dyn *d, int i, const double *Fr, const 
 /* G blocks of a general bar (layout of bar_G_blocks): with c = 1/a along the bar and the
  * normal inverse [[p, q], [q, s]], G11 = c bb + (p − q + s/4) h, G12 = G21 = c bb +
  * (p − s/4) h, G22 = c bb + (p + q + s/4) h. */
-static void bar_G_blocks_general(const tsgi_dyn *d, int i, double G[72]) {
+static void bar_G_blocks_general(const tsgi_dyn *d, int i, double G[36]) {
   const double *b = d->b + 3 * i, *mi = d->minv + 5 * i, il2 = d->inv_l2[i], c = mi[0];
   const double g11 = mi[2] - mi[3] + 0.25 * mi[4], g12 = mi[2] - 0.25 * mi[4];
   const double g22 = mi[2] + mi[3] + 0.25 * mi[4];
@@ -543,17 +541,13 @@ static void bar_G_blocks_general(const tsgi_dyn *d, int i, double G[72]) {
       G[27 + 3 * r + k] = G[27 + 3 * k + r] = c * bb + g22 * h;
     }
   if (d->fixed_bar[i]) fixed_bar_compliance(d, i, G);
-  for (int k = 0; k < 36; k++)
-    G[36 + k] = -G[k];
 }
 
 /* G of particle j: (1/m) I as the first block (a particle's local coordinates are 0..2). */
-static void particle_G_blocks(const tsgi_dyn *d, int j, double G[72]) {
-  memset(G, 0, 72 * sizeof(double));
-  for (int k = 0; k < 3; k++) {
+static void particle_G_blocks(const tsgi_dyn *d, int j, double G[36]) {
+  memset(G, 0, 36 * sizeof(double));
+  for (int k = 0; k < 3; k++)
     G[4 * k] = d->pinv[j];
-    G[36 + 4 * k] = -d->pinv[j];
-  }
 }
 
 /* Accelerations of the particles: their nodal forces f (with the constraint forces when
@@ -716,7 +710,7 @@ static void dense_constraint_columns(tsgi_dyn *d, int i, const double Dl[9]) {
 /* A general bar's nodal mass Mn and M G (its D: n̈ = n̈_free + G Pᵀ tc), 6×6 row-major. */
 static void dense_general_blocks(const tsgi_dyn *d, int i, double Mn[36], double MG[36]) {
   const double *b = d->b + 3 * i, il2 = d->inv_l2[i];
-  double G[72];
+  double G[36];
   for (int c = 0; c < 6; c++) {
     double e[6] = {0, 0, 0, 0, 0, 0}, f[6];
     e[c] = 1.0;
@@ -889,7 +883,7 @@ static void schur_assemble(tsgi_dyn *d) {
   const sparse_ws *w = &d->sp;
   double *Sx = tsgi_ldl_values(w->ldl);
   for (int i = 0; i < d->nbody; i++) {
-    double G[72];
+    double G[36];
     if (i >= d->nb)
       particle_G_blocks(d, i - d->nb, G);
     else if (d->general)
@@ -897,10 +891,14 @@ static void schur_assemble(tsgi_dyn *d) {
     else
       bar_G_blocks(d, i, G);
     int t = w->term_start[i];
-    for (; t < w->term_split[i]; t++)
-      Sx[w->term_slot[t]] = G[w->term_code[t]];
-    for (; t < w->term_start[i + 1]; t++)
-      Sx[w->term_slot[t]] += G[w->term_code[t]];
+    for (; t < w->term_split[i]; t++) {
+      const unsigned c = w->term_code[t]; /* codes 36.. are the negated entries */
+      Sx[w->term_slot[t]] = c < 36 ? G[c] : -G[c - 36];
+    }
+    for (; t < w->term_start[i + 1]; t++) {
+      const unsigned c = w->term_code[t];
+      Sx[w->term_slot[t]] += c < 36 ? G[c] : -G[c - 36];
+    }
   }
 }
 
