@@ -524,7 +524,10 @@ tsg_status tsg_sim_restore(tsg_sim *s, const char *path) {
   if (!rc) {
     tsgi_expand(s->m, c.y, s->n, 0);
     int w;
-    if (tsgi_bar_drift(s->m, s->n, &w) > s->o.max_drift)
+    /* the saved state may be an interpolated output state a little beyond max_drift (the
+       steps are what the limit holds); the run recorded its largest drift, errs[0] */
+    const double drift_limit = fmax(s->o.max_drift, c.errs[0]) * (1 + 1e-9);
+    if (tsgi_bar_drift(s->m, s->n, &w) > drift_limit)
       rc = bad(&r, "the saved positions do not keep the bar lengths");
   }
   free(r.p);
