@@ -326,21 +326,6 @@ typedef struct {
   const char *model, *hash;
 } running_info;
 
-/* A JSON string literal (escaped; NULL as ""). */
-static void json_string(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\')
-      fprintf(f, "\\%c", c);
-    else if (c < 0x20)
-      fprintf(f, "\\u%04x", c);
-    else
-      fputc(c, f);
-  }
-  fputc('"', f);
-}
-
 static int running_fill(FILE *f, void *ctx) {
   const running_info *r = ctx;
   char when[32] = "";
@@ -350,9 +335,9 @@ static int running_fill(FILE *f, void *ctx) {
   fputs("{\n  \"format\": \"tsgflow-summary/1\",\n  \"status\": \"running\",\n"
         "  \"reason\": null,\n  \"model\": ",
         f);
-  json_string(f, r->model);
+  tsg_json_string(f, r->model);
   fputs(",\n  \"model_hash\": ", f);
-  json_string(f, r->hash);
+  tsg_json_string(f, r->hash);
   fprintf(f, ",\n  \"pid\": %ld,\n  \"started\": \"%s\",\n  \"version\": \"%s\"\n}\n",
           (long)getpid(), when, tsg_version());
   /* padded with blanks to SUMMARY_RESERVE bytes: room for the final summary in place */

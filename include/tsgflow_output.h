@@ -187,6 +187,9 @@ TSG_API tsg_status tsg_run_summary_write(const char *path, const tsg_run_summary
 /// @return 0, or an errno value (the temporary file is removed).
 TSG_API int tsg_write_atomic(const char *path, int (*fill)(FILE *f, void *ctx), void *ctx);
 
+/// Write @p s (NULL: "") to @p f as a JSON string literal, escaped as summary.json's.
+TSG_API void tsg_json_string(FILE *f, const char *s);
+
 #ifdef __cplusplus
 }
 #endif

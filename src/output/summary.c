@@ -41,6 +41,10 @@ tsg_status tsg_run_summary_write(const char *path, const tsg_run_summary *s) {
   return tsgi_summary_write(path, &t) ? TSG_ERR_IO : TSG_OK;
 }
 
+void tsg_json_string(FILE *f, const char *s) {
+  if (f) tsgi_json_string(f, s);
+}
+
 int tsg_write_atomic(const char *path, int (*fill)(FILE *f, void *ctx), void *ctx) {
   return path && fill ? tsgi_write_atomic(path, fill, ctx) : EINVAL;
 }
