@@ -289,7 +289,7 @@ static void op_query(state *S) {
     if (!st) {
       FUZZ_ASSERT(info.nodes == S->nodes && info.bars == S->bars && info.strings == S->strings);
       FUZZ_ASSERT(info.constraint_rows >= 0 && info.coordinates >= 0);
-      FUZZ_ASSERT(info.coordinates == 6 * info.bars - info.constraint_rows);
+      FUZZ_ASSERT(info.coordinates == 6 * info.bars + 3 * info.particles - info.constraint_rows);
       for (int k = 0; k < S->strings; k++)
         FUZZ_ASSERT(l0[k] > 0 && isfinite(l0[k]));
     }

@@ -392,8 +392,9 @@ typedef struct {
   int constraints;     ///< constraints given (fix/pin items, not counting implicit pins)
   int bar_end_nodes;   ///< 2 × bars
   int constraint_rows; ///< rows of P, including the pins that join shared nodes
-  int dof;             ///< degrees of freedom = 5 × bars − constraint rows
-  int coordinates;     ///< reduced coordinates nc = 6 × bars − constraint rows
+  int dof;             ///< degrees of freedom = 5 × bars + 3 × particles − constraint rows
+                       ///< (+ 1 per bar with both ends fixed: its spin is not counted)
+  int coordinates;     ///< reduced coordinates nc = 6 × bars + 3 × particles − constraint rows
   int particles;       ///< nodes on no bar with a point mass (3 coordinates each)
 } tsg_model_info;
 /// Sizes of a finalised model.
