@@ -50,9 +50,16 @@ typedef struct {
   lapack_int *ipiv, *iwork;
 } dense_ws;
 
-/* Sparse path: S = P G Pᵀ and the terms that assemble it. */
+/* Sparse path: S = P G Pᵀ and the terms that assemble it. An anchored bar (one end fixed
+ * in all three axes, no other row on the bar) is solved in closed form and its three rows
+ * stay out of S: S is over the other nsp rows. */
 typedef struct {
-  tsgi_ldl *ldl;
+  signed char *anchor;      /* nb: the fixed end (0 or 1) of an anchored bar, else −1 */
+  int nsp;                  /* rows in S */
+  int *row_of;              /* nsp: the row of P of each row of S */
+  int *brow_start, *brows;  /* rows of S touching each body (CSR by body) */
+  double *rhs;              /* nsp: right-hand side, then solution, of S tc = −P M⁻¹ φ */
+  tsgi_ldl *ldl;            /* NULL when every constrained bar is anchored */
   int *term_start;          /* nb + 1: the assembly terms of each bar */
   int *term_split;          /* nb: bar i's terms before it store (first visit), after add */
   int *term_slot;           /* value slot of each term */
@@ -137,6 +144,11 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
   free(d->sp.term_split);
   free(d->sp.term_slot);
   free(d->sp.term_code);
+  free(d->sp.anchor);
+  free(d->sp.row_of);
+  free(d->sp.brow_start);
+  free(d->sp.brows);
+  free(d->sp.rhs);
   tsgi_ldl_destroy(&d->sp.ldl);
   free(d);
   *pd = NULL;
@@ -209,8 +221,8 @@ static tsg_status build_bar_rows(tsgi_dyn *d) {
  * rows are gathered bar by bar, sorted in place (a handful per column), duplicates
  * dropped. */
 static tsg_status schur_pattern(const tsgi_dyn *d, int **Sp_out, int **Si_out) {
-  const int nb = d->nbody, np = d->np; /* every body, bars and particles */
-  const int *rs = d->bar_row_start, *rows = d->bar_rows;
+  const int nb = d->nbody, np = d->sp.nsp; /* every body, bars and particles */
+  const int *rs = d->sp.brow_start, *rows = d->sp.brows;
   long npairs = 0;
   for (int i = 0; i < nb; i++)
     npairs += (long)(rs[i + 1] - rs[i]) * (rs[i + 1] - rs[i]);
@@ -263,12 +275,12 @@ static int local_coord(const tsgi_dyn *d, int c, int i) {
  * gets, for each pair of signed coordinates (±, la) of row a and (±, lb) of row b on the
  * bar, ± G[la][lb]; the code names that entry among the bar's 72 signed block entries. */
 static int bar_terms(const tsgi_dyn *d, int i, int *slot, unsigned char *code) {
-  const int *rows = d->bar_rows;
+  const int *rows = d->sp.brows, *rs = d->sp.brow_start, *row_of = d->sp.row_of;
   int q = 0;
-  for (int s = d->bar_row_start[i]; s < d->bar_row_start[i + 1]; s++)
-    for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
+  for (int s = rs[i]; s < rs[i + 1]; s++)
+    for (int p = rs[i]; p < rs[i + 1]; p++) {
       if (rows[p] > rows[s]) continue; /* the upper triangle: each pair once */
-      const tsg_prow *ra = &d->m->prow[rows[p]], *rb = &d->m->prow[rows[s]];
+      const tsg_prow *ra = &d->m->prow[row_of[rows[p]]], *rb = &d->m->prow[row_of[rows[s]]];
       const int la[2] = {local_coord(d, ra->plus, i), local_coord(d, ra->minus, i)};
       const int lb[2] = {local_coord(d, rb->plus, i), local_coord(d, rb->minus, i)};
       int where = slot ? tsgi_ldl_slot(d->sp.ldl, rows[p], rows[s]) : 0;
@@ -315,16 +327,71 @@ static tsg_status split_terms(tsgi_dyn *d) {
   return TSG_OK;
 }
 
+/* The fixed end of bar i if it is anchored (its only rows fix one end's three axes, and its
+ * mass is the uniform bar's, whose end compliance has the closed inverse of anchored_solve),
+ * else −1. */
+static int anchored_end(const tsgi_dyn *d, int i) {
+  const int lo = d->bar_row_start[i], hi = d->bar_row_start[i + 1];
+  if (d->general || d->fixed_bar[i] || hi - lo != 3) return -1;
+  const int e = (d->m->prow[d->bar_rows[lo]].plus - 6 * i) / 3;
+  unsigned axes = 0;
+  for (int p = lo; p < hi; p++) {
+    const tsg_prow *r = &d->m->prow[d->bar_rows[p]];
+    const int lc = r->plus - 6 * i - 3 * e;
+    if (r->minus >= 0 || lc < 0 || lc > 2) return -1;
+    axes |= 1u << lc;
+  }
+  return axes == 7u ? e : -1;
+}
+
+/* Which rows go into S: every row but the anchored bars'; S's rows by body (CSR). */
+static tsg_status sparse_rows(tsgi_dyn *d) {
+  sparse_ws *w = &d->sp;
+  const int nbody = d->nbody, np = d->np;
+  int *srow = malloc(sizeof(int) * ((size_t)np + 1));
+  w->anchor = malloc((size_t)d->nb + 1);
+  w->row_of = malloc(sizeof(int) * ((size_t)np + 1));
+  w->rhs = calloc((size_t)np + 1, sizeof(double));
+  w->brow_start = calloc((size_t)nbody + 1, sizeof(int));
+  w->brows = malloc(sizeof(int) * 2 * ((size_t)np + 1));
+  if (!srow || !w->anchor || !w->row_of || !w->rhs || !w->brow_start || !w->brows) {
+    free(srow);
+    return TSG_ERR_NOMEM;
+  }
+  for (int a = 0; a < np; a++)
+    srow[a] = 0;
+  for (int i = 0; i < d->nb; i++) {
+    w->anchor[i] = (signed char)anchored_end(d, i);
+    if (w->anchor[i] >= 0)
+      for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++)
+        srow[d->bar_rows[p]] = -1;
+  }
+  w->nsp = 0;
+  for (int a = 0; a < np; a++)
+    if (srow[a] == 0) w->row_of[w->nsp] = a, srow[a] = w->nsp++;
+  int q = 0;
+  for (int i = 0; i < nbody; i++) {
+    for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++)
+      if (srow[d->bar_rows[p]] >= 0) w->brows[q++] = srow[d->bar_rows[p]];
+    w->brow_start[i + 1] = q;
+  }
+  free(srow);
+  return TSG_OK;
+}
+
 static tsg_status build_sparse(tsgi_dyn *d) {
-  int *Sp = NULL, *Si = NULL;
-  tsg_status st = schur_pattern(d, &Sp, &Si);
-  if (!st) st = tsgi_ldl_analyze(d->np, Sp, Si, &d->sp.ldl);
-  free(Sp);
-  free(Si);
+  tsg_status st = sparse_rows(d);
   if (st) return st;
   sparse_ws *w = &d->sp;
   w->term_start = calloc((size_t)d->nbody + 1, sizeof(int));
   if (!w->term_start) return TSG_ERR_NOMEM;
+  if (w->nsp == 0) return TSG_OK; /* every constrained bar anchored: no S */
+  int *Sp = NULL, *Si = NULL;
+  st = schur_pattern(d, &Sp, &Si);
+  if (!st) st = tsgi_ldl_analyze(w->nsp, Sp, Si, &w->ldl);
+  free(Sp);
+  free(Si);
+  if (st) return st;
   long nt = 0;
   for (int i = 0; i < d->nbody; i++) {
     w->term_start[i] = (int)nt;
@@ -902,26 +969,63 @@ static void schur_assemble(tsgi_dyn *d) {
   }
 }
 
-static tsg_status solve_sparse(tsgi_dyn *d, double *ndd, double *qdd) {
-  const tsg_model *m = d->m;
-  const int np = d->np;
-  schur_assemble(d);
-  for (int a = 0; a < np; a++) { /* tc = S⁻¹ (−P M⁻¹ φ), solved in place */
-    const tsg_prow *r = &m->prow[a];
-    d->tc[a] = -(d->acc[r->plus] - (r->minus >= 0 ? d->acc[r->minus] : 0.0));
+/* Anchored bar i with end e fixed: the reaction f = −G_ee⁻¹ n̈_e stops that end. For the
+ * uniform bar G_ee = H/mb + 4(I − H)/(mb + mA) (bar_accel with one end loaded), so
+ * f = −(mb H + (mb + mA)/4 (I − H)) n̈_e, and the other end gains G_oe f = −H n̈_e +
+ * ½ (I − H) n̈_e, whatever the masses. Its rows of tc are f's components. */
+static void anchored_solve(tsgi_dyn *d, int i, int e) {
+  const double *b = d->b + 3 * i;
+  double *ae = d->acc + 6 * i + 3 * e, *ao = d->acc + 6 * i + 3 * (1 - e), ax[3], an[3];
+  const double s = v3_dot(b, ae) * d->inv_l2[i], mb = d->m->mb[i];
+  const double mq = 0.25 * (mb + d->m->mA[i]);
+  for (int k = 0; k < 3; k++) {
+    ax[k] = s * b[k];      /* H n̈_e */
+    an[k] = ae[k] - ax[k]; /* (I − H) n̈_e */
   }
-  if (tsgi_ldl_factor(d->sp.ldl)) return TSG_ERR_SINGULAR;
-  tsgi_ldl_solve(d->sp.ldl, d->tc);
+  for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
+    const int a = d->bar_rows[p], k = d->m->prow[a].plus - 6 * i - 3 * e;
+    d->tc[a] = -(mb * ax[k] + mq * an[k]);
+  }
+  for (int k = 0; k < 3; k++) {
+    ao[k] += 0.5 * an[k] - ax[k];
+    ae[k] = 0.0;
+  }
+}
+
+/* The rows in S: tc = S⁻¹ (−P M⁻¹ φ), then the accelerations of the bodies they touch. */
+static tsg_status solve_schur(tsgi_dyn *d) {
+  const tsg_model *m = d->m;
+  sparse_ws *w = &d->sp;
+  schur_assemble(d);
+  for (int s = 0; s < w->nsp; s++) {
+    const tsg_prow *r = &m->prow[w->row_of[s]];
+    w->rhs[s] = -(d->acc[r->plus] - (r->minus >= 0 ? d->acc[r->minus] : 0.0));
+  }
+  if (tsgi_ldl_factor(w->ldl)) return TSG_ERR_SINGULAR;
+  tsgi_ldl_solve(w->ldl, w->rhs);
   memset(d->fc, 0, sizeof(double) * (size_t)d->nc);
-  for (int a = 0; a < np; a++) {
-    d->fc[m->prow[a].plus] += d->tc[a];
-    if (m->prow[a].minus >= 0) d->fc[m->prow[a].minus] -= d->tc[a];
+  for (int s = 0; s < w->nsp; s++) {
+    const tsg_prow *r = &m->prow[w->row_of[s]];
+    d->tc[w->row_of[s]] = w->rhs[s];
+    d->fc[r->plus] += w->rhs[s];
+    if (r->minus >= 0) d->fc[r->minus] -= w->rhs[s];
   }
   for (int i = 0; i < d->nb; i++)
-    bar_accel_add_constraint(d, i, d->fc + 6 * i, d->acc + 6 * i);
+    if (w->brow_start[i + 1] > w->brow_start[i])
+      bar_accel_add_constraint(d, i, d->fc + 6 * i, d->acc + 6 * i);
   particle_accel(d, d->fc, 1);
+  return TSG_OK;
+}
+
+static tsg_status solve_sparse(tsgi_dyn *d, double *ndd, double *qdd) {
+  for (int i = 0; i < d->nb; i++)
+    if (d->sp.anchor[i] >= 0) anchored_solve(d, i, d->sp.anchor[i]);
+  if (d->sp.nsp > 0) {
+    tsg_status st = solve_schur(d);
+    if (st) return st;
+  }
   if (ndd) memcpy(ndd, d->acc, sizeof(double) * (size_t)d->nc);
-  if (qdd) tsgi_reduce(m, d->acc, qdd);
+  if (qdd) tsgi_reduce(d->m, d->acc, qdd);
   return TSG_OK;
 }
 

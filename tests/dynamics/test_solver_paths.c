@@ -1,10 +1,12 @@
-/* The three constrained solvers (dense LU, the paper's Π, sparse Schur with KLU) give the
- * same accelerations on every generator's output, at the initial state and at perturbed
- * states that keep the constraints, in water with a current. */
+/* The three constrained solvers (dense LU, the paper's Π, sparse Schur with its LDLᵀ and
+ * the closed form of anchored bars) give the same accelerations and constraint forces on
+ * every generator's output, at the initial state and at perturbed states that keep the
+ * constraints, in water with a current. */
 #include <string.h>
 
 #include "dynamics/dynamics.h"
 #include "model/generators.h"
+#include "tsg_model_text.h"
 #include "tsg_test.h"
 
 static unsigned long rng = 12345;
@@ -40,7 +42,7 @@ static void compare(const char *name, tsg_model *m) {
   double *n = malloc(sizeof(double) * nc), *nd = malloc(sizeof(double) * nc);
   double *a1 = malloc(sizeof(double) * nc), *a2 = malloc(sizeof(double) * nc),
          *a3 = malloc(sizeof(double) * nc);
-  double worst_pi = 0, worst_sp = 0;
+  double worst_pi = 0, worst_sp = 0, worst_tc = 0;
   for (int trial = 0; trial < 4 && lu && pi && sp; trial++) {
     tsgi_reduce(m, m->n0, q);
     for (size_t k = 0; k < nr; k++) {
@@ -63,14 +65,25 @@ static void compare(const char *name, tsg_model *m) {
       worst_pi = fmax(worst_pi, dpi / scale);
       worst_sp = fmax(worst_sp, dsp / scale);
     }
+    const double *t1 = tsgi_dyn_tc(lu), *t3 = tsgi_dyn_tc(sp); /* the same rows of P */
+    double tscale = 0, dtc = 0;
+    for (int a = 0; a < info.constraint_rows; a++) {
+      tscale = fmax(tscale, fabs(t1[a]));
+      dtc = fmax(dtc, fabs(t3[a] - t1[a]));
+    }
+    if (tscale > 0) worst_tc = fmax(worst_tc, dtc / tscale);
   }
   char label[160];
   snprintf(label, sizeof label, "%s (%d bars): max |a_pi - a_lu| / max |a|", name, info.bars);
   MEASURE(label, worst_pi);
   snprintf(label, sizeof label, "%s (%d bars): max |a_sparse - a_lu| / max |a|", name, info.bars);
   MEASURE(label, worst_sp);
+  snprintf(label, sizeof label, "%s (%d bars): max |tc_sparse - tc_lu| / max |tc|", name,
+           info.bars);
+  MEASURE(label, worst_tc);
   CHECK(worst_pi < 1e-9);
   CHECK(worst_sp < 1e-10);
+  CHECK(worst_tc < 1e-9);
   free(q);
   free(qd);
   free(n);
@@ -130,7 +143,34 @@ static void all_generators(void) {
   tsg_model_destroy(&m);
 }
 
+/* Anchored bars (one end fixed, closed form) beside bars in S: bar 1 hangs from node 1;
+ * bars 2 and 3 share node 4 (a class-2 joint) and bar 2 is fixed at node 3; bar 4 has one
+ * end fixed in x and y only (two rows: not anchored). */
+static void anchored_and_schur(void) {
+  static const char text[] = "format: tsgflow/1\n"
+                             "nodes: [[0,0,0], [0.1,0.2,1], [1,0,0], [1.1,0.1,0.9], [0.6,0.9,1.4],"
+                             " [2,0,0], [2.2,0.3,1]]\n"
+                             "bars:\n"
+                             "  - {nodes: [1, 2], mass: 0.5, diameter: 0.04}\n"
+                             "  - {nodes: [3, 4], mass: 0.7, diameter: 0.03}\n"
+                             "  - {nodes: [4, 5], mass: 0.4, diameter: 0.05}\n"
+                             "  - {nodes: [6, 7], mass: 0.6, diameter: 0.04}\n"
+                             "strings:\n"
+                             "  - {nodes: [2, 5], stiffness: 900, rest_length: 0.5}\n"
+                             "  - {nodes: [2, 7], stiffness: 700, rest_length: 1.5}\n"
+                             "  - {nodes: [5, 7], stiffness: 800, rest_length: 1.2}\n"
+                             "constraints:\n"
+                             "  - {fix: 1}\n"
+                             "  - {fix: 3}\n"
+                             "  - {fix: 6, axes: [x, y]}\n"
+                             "gravity: [0, 0, -9.81]\n";
+  tsg_model *m = tsgt_load(text);
+  if (m) compare("anchored bar beside a class-2 joint", m);
+  tsg_model_destroy(&m);
+}
+
 int main(void) {
   RUN(all_generators);
+  RUN(anchored_and_schur);
   return TSG_TEST_DONE();
 }
