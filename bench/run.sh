@@ -50,6 +50,24 @@ done
 if [ "$QUICK" = 1 ]; then T3K=$("$BIN/bench_scale" tower2 300 --warmup 0 --sim-time 1)
 else T3K=$("$BIN/bench_scale" tower2 3000 --warmup 0 --sim-time 1); fi
 
+# ---- 2b. stiff towers: bdf (sparse preconditioner) against dp45 and `method: auto` -------
+# docs/numerics.md §4.6: class-2 towers, k = 1e6 N/m, light (10) and heavy (1e4 N·s/m)
+# cable damping, 0.1 s; one configuration per process (its own peak memory).
+STIFF=""
+if [ -x "$BIN/bench_stiff" ]; then
+  if [ "$QUICK" = 1 ]; then SBARS="30"; else SBARS="300 3000"; fi
+  for b in $SBARS; do
+    for c in 10 1e4; do
+      for meth in dp45 bdf auto; do
+        line=$("$BIN/bench_stiff" --bars "$b" --k 1e6 --c "$c" --t-end 0.1 --method "$meth" 2>&1) ||
+          line="bench_stiff --bars $b --c $c --method $meth failed: $line"
+        STIFF="$STIFF$line"$'\n'
+      done
+      echo "  stiff tower $b bars, c = $c done ($(($(date +%s) - start)) s)"
+    done
+  done
+fi
+
 # ---- 3. Ex. 1 in water at 1e-6 m -------------------------------------------------------
 EX1=$OUT/ex1.csv
 "$BIN/bench_ex1" --repeats 7 >"$EX1"
@@ -131,6 +149,17 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
   echo "$T3K" | awk -F, '{ printf "%d bars, %d constraint rows, solver %s: %.2f s wall (%.2f s CPU) for 1 s, %d steps, %d rhs evaluations, set-up %.3f s, peak RSS %.1f MB\n",
       $2, $4, $5, $12, $13, $14, $15, $6 + $9, $18 }'
   echo
+  if [ -n "$STIFF" ]; then
+    echo "## Stiff towers: bdf against dp45 (bench/bench_stiff.c, docs/numerics.md §4.6)"
+    echo
+    echo "Class-2 towers fixed at the bottom, in water, k = 1e6 N/m, 0.1 s simulated, rtol 1e-6,"
+    echo "atol 1e-9; CPU time of the run and the process's peak memory; \`auto\` prints its pick."
+    echo
+    echo '```'
+    printf '%s' "$STIFF"
+    echo '```'
+    echo
+  fi
   echo "## The paper's Ex. 1 in water: 5 s at 1e-6 m on nodes 4–6"
   echo
   grep '^reference\|^motion\|^rcond' "$EX1" | awk -F, '/^reference/ { printf "Reference: Dormand-Prince 5(4), rtol 1e-12, atol 1e-14 (%d steps); Verner 6(5) at the same tolerances differs from it by %s m.\n", $6, $5 }

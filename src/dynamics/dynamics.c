@@ -1066,7 +1066,7 @@ static void stage_added_mass_power(tsgi_dyn *d, const double *nd) {
   }
   for (int i = 0; i < d->nb; i++) {
     if (m->mA[i] == 0) continue;
-    const double *b = d->b + 3 * i, *bd = d->bd + 3 * i, il2 = d->inv_l2[i];
+    const double *b = d->b + 3 * i, il2 = d->inv_l2[i];
     double bdd[3], rd[3], rdd[3], hr[3];
     v3_sub(acc + 6 * i + 3, acc + 6 * i, bdd);
     for (int k = 0; k < 3; k++) {
@@ -1076,10 +1076,9 @@ static void stage_added_mass_power(tsgi_dyn *d, const double *nd) {
     v3_perp(b, il2, rdd, hr);
     p -= m->mA[i] * v3_dot(hr, rd); /* −mA an · ṙ */
     /* torque −(mA/12) l² θ̈ with θ̈ = b × b̈/l², power against ω = b × ḃ/l² */
-    double t1[3], t2[3];
+    double t1[3];
     v3_cross(b, bdd, t1);
-    v3_cross(b, bd, t2);
-    p -= d->mA12[i] * il2 * v3_dot(t1, t2);
+    p -= d->mA12[i] * v3_dot(t1, d->omega + 3 * i);
   }
   d->power.fluid += p;
 }

@@ -353,8 +353,10 @@ void tsgi_fluid_bar_ex(const tsg_fluid_def *f, const double g[3], double t,
   }
   if (p_diss) *p_diss += pd;
   added_mass_coupling(f, in, vt, vn, fR, tauR);
-  const double volume = TSG_PI * 0.25 * in->d * in->d * in->L;
-  if (f->buoyancy) v3_axpy(-f->density * volume, g, fR); /* beyond: ρ g V, up against gravity */
+  if (f->buoyancy) { /* beyond: ρ g V, up against gravity */
+    const double volume = TSG_PI * 0.25 * in->d * in->d * in->L;
+    v3_axpy(-f->density * volume, g, fR);
+  }
   if (f->flow == TSG_FLOW_WAVE) wave_inertia(f, g, t, in, &whole_bar, fR, tauR);
 }
 
@@ -417,10 +419,9 @@ void tsgi_fluid_strings(const tsg_model *m, double t, const double *n, const dou
                         tsgi_power *pw) {
   const tsg_fluid_def *fl = &m->fluid;
   const double rho = fl->density, mu = fl->viscosity;
-  for (int s = 0; s < m->ns; s++) {
-    double d = m->strings[s].diameter;
-    if (!(d > 0)) continue;
-    int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
+  for (int j = 0; j < m->n_sdrag; j++) {
+    const int s = m->s_drag[j], a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
+    const double d = m->strings[s].diameter;
     double x[3], xd[3], sv[3], u[3], v[3], vt[3], vn[3], F[3];
     for (int k = 0; k < 3; k++) {
       x[k] = 0.5 * (n[3 * a + k] + n[3 * b + k]);

@@ -133,6 +133,7 @@ static void free_derived(tsg_model *m) {
   free(m->s_mu);
   free(m->s_l0);
   free(m->s_strain_limit);
+  free(m->s_drag);
   free(m->w);
   free(m->prow);
   free(m->coord_class);
@@ -146,6 +147,8 @@ static void free_derived(tsg_model *m) {
   m->L = m->mb = m->dia = m->mA = m->end_mass = m->end_sphere = NULL;
   m->end_file_node = m->fnode_start = m->fnode_ends = m->s_node = NULL;
   m->s_k = m->s_mu = m->s_l0 = m->s_strain_limit = m->w = NULL;
+  m->s_drag = NULL;
+  m->n_sdrag = 0;
   m->prow = NULL;
   m->coord_class = m->class_start = m->class_coords = NULL;
   m->coord_fixed = m->class_w = NULL;
@@ -781,7 +784,10 @@ static tsg_status build_derived(tsg_model *m) {
   m->s_mu = malloc(sizeof(double) * ns);
   m->s_l0 = malloc(sizeof(double) * ns);
   m->s_strain_limit = malloc(sizeof(double) * ns);
-  if (!m->s_node || !m->s_k || !m->s_mu || !m->s_l0 || !m->s_strain_limit) return TSG_ERR_NOMEM;
+  m->s_drag = malloc(sizeof(int) * ns);
+  if (!m->s_node || !m->s_k || !m->s_mu || !m->s_l0 || !m->s_strain_limit || !m->s_drag)
+    return TSG_ERR_NOMEM;
+  m->n_sdrag = 0;
   for (int i = 0; i < m->ns; i++) {
     const tsg_string_def *s = &m->strings[i];
     for (int e = 0; e < 2; e++)
@@ -790,6 +796,7 @@ static tsg_status build_derived(tsg_model *m) {
     m->s_k[i] = s->stiffness;
     m->s_mu[i] = s->damping;
     m->s_strain_limit[i] = s->strain_limit;
+    if (s->diameter > 0) m->s_drag[m->n_sdrag++] = i;
     m->s_l0[i] = s->rest_kind == TSG_REST_LENGTH     ? s->rest_value
                  : s->rest_kind == TSG_FORCE_DENSITY ? l * (1.0 - s->rest_value / s->stiffness)
                                                      : l / (1.0 + s->rest_value);

@@ -84,7 +84,8 @@ struct tsg_model {
   int ns;
   int *s_node; /* 2 ns: bar-end nodes of each string */
   double *s_k, *s_mu, *s_l0, *s_strain_limit;
-  double *w; /* 6 nb: constant external forces (gravity + loads) at bar ends */
+  int n_sdrag, *s_drag; /* the strings with a diameter (fluid drag, issue #10 §4), in order */
+  double *w;            /* 6 nb: constant external forces (gravity + loads) at bar ends */
   /* constraints */
   int np; /* rows of P */
   tsg_prow *prow;
