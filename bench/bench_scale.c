@@ -10,7 +10,8 @@
  *                 pseudo-random velocities;
  *   wall_per_s    wall time per simulated second of tsg_sim_advance() at rtol (dp45),
  *                 measured over [W, W + T] after a warm-up to W and scaled by 1/T;
- *   maxrss_mb     peak resident memory of the process.
+ *   maxrss_mb     peak resident memory of the process;
+ *   failed_steps, events  rejected steps and located switches in [W, W + T].
  * T defaults to min(1, max(0.01, 300/BARS)) s: short intervals for the big models. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -137,7 +138,7 @@ int main(int argc, char **argv) {
   double rhs_wall = NAN, rhs = time_rhs(m, solver, &used, min_rep, &rhs_wall);
 
   double create = NAN, wall = NAN, cpu = NAN;
-  long steps = 0, evals = 0;
+  long steps = 0, evals = 0, failed = 0, events = 0;
   if (sim) {
     tsg_sim_options o = tsg_default_sim_options();
     o.rtol = rtol;
@@ -169,15 +170,17 @@ int main(int argc, char **argv) {
     tsg_sim_get_stats(s, &st1);
     steps = st1.steps - st0.steps;
     evals = st1.rhs_evals - st0.rhs_evals;
+    failed = st1.failed_steps - st0.failed_steps;
+    events = st1.events - st0.events;
     tsg_sim_destroy(&s);
   }
   if (header)
     printf("kind,bars,strings,rows,solver,model_s,rhs_us,rhs_wall_us,sim_create_s,warmup_s,"
            "sim_time_s,sim_wall_s,sim_cpu_s,steps,rhs_evals,wall_per_sim_s,cpu_per_sim_s,"
-           "maxrss_mb\n");
-  printf("%s,%d,%d,%d,%s,%.4f,%.4f,%.4f,%.4f,%g,%g,%.4f,%.4f,%ld,%ld,%.5g,%.5g,%.1f\n", kind, m->nb,
-         m->ns, m->np, solver_name(used), t_model, rhs * 1e6, rhs_wall * 1e6, create, warm, T, wall,
-         cpu, steps, evals, wall / T, cpu / T, bench_maxrss_mb());
+           "maxrss_mb,failed_steps,events\n");
+  printf("%s,%d,%d,%d,%s,%.4f,%.4f,%.4f,%.4f,%g,%g,%.4f,%.4f,%ld,%ld,%.5g,%.5g,%.1f,%ld,%ld\n",
+         kind, m->nb, m->ns, m->np, solver_name(used), t_model, rhs * 1e6, rhs_wall * 1e6, create,
+         warm, T, wall, cpu, steps, evals, wall / T, cpu / T, bench_maxrss_mb(), failed, events);
   tsg_model_destroy(&m);
   return 0;
 }

@@ -131,10 +131,10 @@ fit() { # least-squares slope of log(column) against log(bars), 30 <= bars <= 30
   echo
   echo "## Cost against size (water, pseudo-random loads, see bench/bench_common.h)"
   echo
-  echo "| model | bars | strings | rows of P | solver | rhs (µs) | rhs per bar (ns) | T (s) | steps/s | sim CPU per s (s) | sim wall per s (s) | peak RSS (MB) |"
-  echo "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|"
-  awk -F, 'NR > 1 { printf "| %s | %d | %d | %d | %s | %.2f | %.0f | %g | %.0f | %.4g | %.4g | %.1f |\n",
-      $1, $2, $3, $4, $5, $7, $7 * 1000 / $2, $11, $14 / $11, $17, $16, $18 }' "$CSV"
+  echo "| model | bars | strings | rows of P | solver | rhs (µs) | rhs per bar (ns) | T (s) | steps/s | events/s | rhs/s | sim CPU per s (s) | sim wall per s (s) | peak RSS (MB) |"
+  echo "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  awk -F, 'NR > 1 { printf "| %s | %d | %d | %d | %s | %.2f | %.0f | %g | %.0f | %.0f | %.0f | %.4g | %.4g | %.1f |\n",
+      $1, $2, $3, $4, $5, $7, $7 * 1000 / $2, $11, $14 / $11, $20 / $11, $15 / $11, $17, $16, $18 }' "$CSV"
   echo
   echo "Fitted exponents p of cost ∝ bars^p (least squares of log cost against log bars, 30 to 30,000 bars):"
   echo

@@ -18,7 +18,9 @@
  *    L D Lᵀ (sparse_ldl.c: AMD ordering and symbolic analysis once; per call a numeric
  *    factorisation that divides once per row). S is assembled in place: each bar adds its
  *    12 × 12 block of G, as four 3×3 blocks, through precomputed (slot, entry) terms into
- *    the upper triangle.
+ *    the upper triangle. An anchored bar (a uniform bar with one end fixed in all three
+ *    axes and no other row) touches only its own three rows, a diagonal block of S with
+ *    a closed inverse: those rows stay out of S and are solved in anchored_solve.
  * All three give the same n̈ = P⊥ n̈c; the reduced accelerations are P⊥ᵀ n̈.
  * TSG_SOLVER_AUTO takes the sparse path for every constrained model (linear in the
  * number of bars, and the cheapest from 3 bars on; docs/benchmarks.md). The dense paths

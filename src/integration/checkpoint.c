@@ -545,5 +545,6 @@ tsg_status tsg_sim_restore(tsg_sim *s, const char *path) {
   s->steps = c.counts[0]; /* the fresh integrator counts from zero; steps include fixed ones */
   s->steps_base = c.counts[0] - c.counts[3];
   s->failed_base = s->failed = c.counts[2];
+  s->ev_strings_off = tsgi_event_storm(s, s->steps); /* from the saved counters */
   return st;
 }

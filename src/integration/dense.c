@@ -11,7 +11,8 @@
  * the FSAL property, and evaluates stages 2-7 in order), and the interpolant's five
  * coefficient vectors are formed once per step. Whenever the stages cannot be recognised
  * (a root was returned inside a step, a restart whose first evaluation was missed) the
- * output falls back to ERKStepGetDky and is counted (tsgi_sim_dense_fallbacks). */
+ * output falls back to ERKStepGetDky and is counted (tsgi_sim_dense_fallbacks); for dp45
+ * that is ARKODE's cubic Hermite form, which the root search uses too (integrate.c). */
 #include <arkode/arkode_erkstep.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>

@@ -20,7 +20,16 @@
  * (a link of zero force density at rest) otherwise crosses l = l0 by round-off and
  * integration noise at every step, each crossing a root and a restart: a 99-bar grid
  * stalled at t = 0.06 s in such a storm. The kink is then restarted at most δ past it,
- * within the tolerance the run asked for. */
+ * within the tolerance the run asked for.
+ *
+ * Event storms. Each located event costs a step (the one that crossed it is cut at the
+ * root) and a search over every root function, and in a large net of strings that slacken
+ * and tighten the events grow with the strings: a 3,000-bar grid met 8,800 of them in
+ * 1 s, where dp45 takes 540 steps, so the cost grew as the square of the size. So when
+ * the events located outnumber the steps that ended on no root by tsgi_event_grace, the
+ * string roots rest (g = 1, no search) and steps cross string kinks under the error
+ * control alone, until the steps catch up; the ground's roots are always located. The
+ * rule reads only the counters a checkpoint keeps, so a resumed run decides the same. */
 #include <math.h>
 #include <nvector/nvector_serial.h>
 
@@ -56,21 +65,26 @@ int tsgi_event_roots(double t, N_Vector yv, double *g, void *data) {
   const tsg_model *m = s->m;
   const double *y = N_VGetArrayPointer(yv);
   tsgi_expand(m, y, s->n, 0);
-  tsgi_expand(m, y + m->nr, s->nd, 1);
+  if (m->ground.enabled || s->ctrl) tsgi_expand(m, y + m->nr, s->nd, 1); /* strings: no ż */
   const double *l0 = s->l0;
   if (s->ctrl && m->ns > 0) {
     s->root_ctrl_calls++;
     if (tsgi_sim_controller(s, t, s->n, s->nd, s->l0_root)) return -1;
     l0 = s->l0_root;
   }
-  for (int k = 0; k < m->ns; k++) {
+  for (int k = 0; k < m->ns && s->ev_strings_off; k++)
+    g[k] = 1.0; /* resting in a storm */
+  for (int k = 0; k < m->ns && !s->ev_strings_off; k++) {
     double sv[3];
     v3_sub(s->n + 3 * m->s_node[2 * k + 1], s->n + 3 * m->s_node[2 * k], sv);
     const double ext = v3_norm(sv) - l0[k];
-    if (!s->ev_armed) s->ev_side[k] = ext > 0 ? 1.0 : -1.0;
-    g[k] = ext + s->ev_side[k] * fmax(s->o.atol, 1e-12 * fabs(l0[k]));
+    if (!s->ev_armed) { /* the side at the (re)start, times the dead band δ */
+      const double band = 1e-12 * fabs(l0[k]) > s->o.atol ? 1e-12 * fabs(l0[k]) : s->o.atol;
+      s->ev_side[k] = ext > 0 ? band : -band;
+    }
+    g[k] = ext + s->ev_side[k];
   }
-  s->ev_armed = 1;
+  s->ev_armed = !s->ev_strings_off;
   if (m->ground.enabled) node_roots(m, s->n, s->nd, g + m->ns);
   return 0;
 }
@@ -86,4 +100,10 @@ void tsgi_event_record(tsg_sim *s, double t, const int *info) {
       s->first_contact = t;
       return;
     }
+}
+
+long tsgi_event_grace = 100;
+
+int tsgi_event_storm(const tsg_sim *s, long steps) {
+  return s->m->ns > 0 && s->events - (steps - s->events) > tsgi_event_grace; /* no overflow */
 }

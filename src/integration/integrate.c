@@ -210,6 +210,12 @@ static int erk_init(tsg_sim *s, double t0, N_Vector atol) {
   if (!s->mem) return -1;
   int flag = TSG_SET_ERR_HANDLER(ERKStepSetErrHandlerFn, s->mem, s);
   flag |= ERKStepSetUserData(s->mem, s);
+  /* dp45's outputs come from its own dense output (dense.c); ARKODE's interpolant serves
+   * the root search and the state at a root. Its degree-5 Hermite form costs two
+   * right-hand sides per call at interior points, about 12 per located event, and near
+   * the kink those points straddle it; the cubic form uses the step's ends only
+   * (docs/numerics.md §4.4, event costs) */
+  if (s->o.method == TSG_METHOD_DP45) flag |= ERKStepSetInterpolantDegree(s->mem, 3);
   flag |= erk_set_table(s);
   flag |= ERKStepSVtolerances(s->mem, s->o.rtol, atol);
   flag |= ERKStepSetMaxNumSteps(s->mem, s->o.max_steps);
@@ -349,6 +355,8 @@ tsg_status tsgi_sim_restart(tsg_sim *s, double t) {
   integrator_counts(s);
   s->steps_base = s->steps - s->fixed_steps;
   s->failed_base = s->failed;
+  s->ev_strings_off = tsgi_event_storm(s, s->steps);
+  s->ev_armed = 0;
   integrator_free(s);
   return integrator_init(s, t);
 }
@@ -714,6 +722,17 @@ static tsg_status restart_failed(tsg_sim *s, double t) {
   return s->failed_status;
 }
 
+/* Whether the string roots start or stop resting (events.c, event storms). */
+static int storm_changed(tsg_sim *s) {
+  long steps, failed;
+  double h;
+  read_counts(s, &steps, &failed, &h);
+  const int off = tsgi_event_storm(s, steps);
+  if (off == s->ev_strings_off) return 0;
+  s->ev_strings_off = off;
+  return 1;
+}
+
 /* Adaptive steps until the integrator has reached t. */
 static tsg_status adaptive_steps(tsg_sim *s, double t) {
   long taken = 0;
@@ -744,8 +763,10 @@ static tsg_status adaptive_steps(tsg_sim *s, double t) {
       return st;
     }
     s->tn = tret;
-    if (root) {
-      /* restart at the switch: no step straddles it; outputs up to it come first */
+    const int storm = storm_changed(s);
+    if (root || storm) {
+      /* restart at the switch: no step straddles it; outputs up to it come first (and
+       * where the string roots rest or wake, their root functions change) */
       if (tret < t && integrator_reset(s, tret)) return restart_failed(s, tret);
       if (tret >= t) s->restart_pending = 1;
     } else if (s->o.project) {

@@ -57,8 +57,9 @@ struct tsg_sim {
   double *l0_out;         /* rest lengths in force at the output state */
   double *l0_root;        /* the controller's rest lengths at the last event-function call */
   long root_ctrl_calls;   /* controller calls made by the event functions */
-  double *ev_side;        /* per string: +1 taut, −1 slack at the last (re)start (events.c) */
+  double *ev_side;        /* per string: +δ taut, −δ slack at the last (re)start (events.c) */
   int ev_armed;           /* ev_side holds the sides of the current integrator start */
+  int ev_strings_off;     /* an event storm: the string roots rest (tsgi_event_storm) */
   double *fxyz, *fvel;    /* file-node scratch for the controller */
   tsg_controller_fn ctrl;
   void *ctrl_user;
@@ -117,6 +118,12 @@ long tsgi_sim_dense_fallbacks(const tsg_sim *s);
 int tsgi_event_count(const tsg_model *m);
 int tsgi_event_roots(double t, N_Vector yv, double *g, void *data);
 void tsgi_event_record(tsg_sim *s, double t, const int *info);
+/// Whether the string roots rest after @p steps integrator steps: an event storm, where
+/// located events outnumber the steps that ended on no root by tsgi_event_grace.
+int tsgi_event_storm(const tsg_sim *s, long steps);
+/// The events a run may locate beyond its steps that ended on no root (100). Tests may
+/// change it before creating a simulation; nothing else writes it.
+extern long tsgi_event_grace;
 
 /* stiff.c: bdf's Newton-Krylov solve with a sparse preconditioner (KLU) */
 /// Memory bdf may take for its Jacobian (dense) or preconditioner (sparse), bytes (1e9);

@@ -153,12 +153,18 @@ static void class2_stiff_against_dp45(void) {
   MEASURE("class-2 tower: dp45 error (m)", ed);
   MEASURE("class-2 tower: bdf rhs", stb.rhs_evals);
   MEASURE("class-2 tower: dp45 rhs", std_.rhs_evals);
+  MEASURE("class-2 tower: bdf steps", stb.steps);
+  MEASURE("class-2 tower: dp45 steps", std_.steps);
+  MEASURE("class-2 tower: bdf events", stb.events);
+  MEASURE("class-2 tower: dp45 events", std_.events);
   MEASURE("class-2 tower: bdf Jacobians", tsgi_stiff_jac_evals(sb->stiff));
   MEASURE("class-2 tower: colours", tsgi_stiff_colors(sb->stiff));
-  CHECK(moved > 1e-4);                   /* the loads move it: the comparison is not trivial */
-  CHECK(eb < 1e-3 * moved);              /* bdf at rtol 1e-6 tracks the reference */
-  CHECK(eb < 1e-6);                      /* in metres */
-  CHECK(stb.rhs_evals < std_.rhs_evals); /* and is cheaper than dp45 in this regime */
+  CHECK(moved > 1e-4);      /* the loads move it: the comparison is not trivial */
+  CHECK(eb < 1e-3 * moved); /* bdf at rtol 1e-6 tracks the reference */
+  CHECK(eb < 1e-6);         /* in metres */
+  /* Its cost against dp45 is the benchmark's (bench/run.sh runs bench_stiff): on this
+   * 30-bar tower the two were within 4 % of each other in right-hand sides (8,565 and
+   * 8,903), and dp45 took fewer once its located events cost less (7,748). */
   CHECK(2 * tsgi_stiff_colors(sb->stiff) < sb->ny / 4); /* a Jacobian ≪ ny rhs */
   tsg_sim_destroy(&sb);
   tsg_sim_destroy(&sd);
