@@ -26,10 +26,11 @@
  * root) and a search over every root function, and in a large net of strings that slacken
  * and tighten the events grow with the strings: a 3,000-bar grid met 8,800 of them in
  * 1 s, where dp45 takes 540 steps, so the cost grew as the square of the size. So when
- * the events located outnumber the steps that ended on no root by tsgi_event_grace, the
- * string roots rest (g = 1, no search) and steps cross string kinks under the error
- * control alone, until the steps catch up; the ground's roots are always located. The
- * rule reads only the counters a checkpoint keeps, so a resumed run decides the same. */
+ * the events located exceed one per TSGI_STORM_RATIO steps that ended on no root, plus
+ * tsgi_event_grace, the string roots rest (g = 1, no search) and steps cross string kinks
+ * under the error control alone, until the plain steps catch up; the ground's roots are
+ * always located. The rule reads only the counters a checkpoint keeps, so a resumed run
+ * decides the same. */
 #include <math.h>
 #include <nvector/nvector_serial.h>
 
@@ -105,5 +106,6 @@ void tsgi_event_record(tsg_sim *s, double t, const int *info) {
 long tsgi_event_grace = 100;
 
 int tsgi_event_storm(const tsg_sim *s, long steps) {
-  return s->m->ns > 0 && s->events - (steps - s->events) > tsgi_event_grace; /* no overflow */
+  const double plain = (double)(steps - s->events); /* steps that ended on no root */
+  return s->m->ns > 0 && (double)s->events > plain / TSGI_STORM_RATIO + (double)tsgi_event_grace;
 }

@@ -119,8 +119,10 @@ int tsgi_event_count(const tsg_model *m);
 int tsgi_event_roots(double t, N_Vector yv, double *g, void *data);
 void tsgi_event_record(tsg_sim *s, double t, const int *info);
 /// Whether the string roots rest after @p steps integrator steps: an event storm, where
-/// located events outnumber the steps that ended on no root by tsgi_event_grace.
+/// the located events exceed one per TSGI_STORM_RATIO steps that ended on no root, plus
+/// tsgi_event_grace.
 int tsgi_event_storm(const tsg_sim *s, long steps);
+#define TSGI_STORM_RATIO 8.0
 /// The events a run may locate beyond its steps that ended on no root (100). Tests may
 /// change it before creating a simulation; nothing else writes it.
 extern long tsgi_event_grace;

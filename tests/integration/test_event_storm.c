@@ -1,9 +1,9 @@
 /* Event storms (events.c): a 300-bar grid of prisms whose strings slacken and tighten
  * under the benchmark's loads meets more string switches than dp45 takes steps. With the
- * grace set to 0 the string roots rest whenever the located events outnumber the steps
- * that ended on no root: the rule holds, the run costs fewer right-hand sides than one
- * that locates every switch, it stays within the tolerance's reach of a tight reference,
- * and a run resumed from a checkpoint taken in the storm ends bit for bit where the
+ * grace set to 0 the string roots rest whenever the located events exceed one per
+ * TSGI_STORM_RATIO steps that ended on no root: the rule holds, the run costs fewer right-hand
+ * sides than one that locates every switch, it stays within the tolerance's reach of a tight
+ * reference, and a run resumed from a checkpoint taken in the storm ends bit for bit where the
  * uninterrupted one does. */
 #include <limits.h>
 #include <stdio.h>
@@ -61,7 +61,8 @@ static void storm_rule_and_accuracy(void) {
   tsg_model_info info;
   tsg_model_get_info(m, &info);
   const int nn = info.nodes;
-  double *ref = calloc(3 * (size_t)nn, sizeof(double)), *all = calloc(3 * (size_t)nn, sizeof(double));
+  double *ref = calloc(3 * (size_t)nn, sizeof(double)),
+         *all = calloc(3 * (size_t)nn, sizeof(double));
   double *storm = calloc(3 * (size_t)nn, sizeof(double));
   tsg_stats sr, sa, ss;
   if (ref && all && storm && !run(m, 1e-10, LONG_MAX, T_END, ref, &sr) &&
@@ -73,7 +74,7 @@ static void storm_rule_and_accuracy(void) {
     MEASURE("storm rule: steps", (double)ss.steps);
     MEASURE("storm rule: right-hand sides", (double)ss.rhs_evals);
     CHECK(sa.events > sa.steps - sa.events); /* a storm indeed */
-    CHECK(ss.events <= ss.steps - ss.events + 1);
+    CHECK(ss.events <= (ss.steps - ss.events) / TSGI_STORM_RATIO + 1);
     CHECK(ss.rhs_evals < sa.rhs_evals);
     const double ea = max_dist(all, ref, nn), es = max_dist(storm, ref, nn);
     MEASURE("every switch located: max node error at 0.1 s (m)", ea);
