@@ -103,7 +103,7 @@ void tsgi_event_record(tsg_sim *s, double t, const int *info) {
     }
 }
 
-long tsgi_event_grace = 100;
+long tsgi_event_grace = 20;
 
 int tsgi_event_storm(const tsg_sim *s, long steps) {
   const double plain = (double)(steps - s->events); /* steps that ended on no root */

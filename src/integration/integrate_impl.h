@@ -123,7 +123,7 @@ void tsgi_event_record(tsg_sim *s, double t, const int *info);
 /// tsgi_event_grace.
 int tsgi_event_storm(const tsg_sim *s, long steps);
 #define TSGI_STORM_RATIO 8.0
-/// The events a run may locate beyond its steps that ended on no root (100). Tests may
+/// The events a run may locate beyond one per TSGI_STORM_RATIO plain steps (20). Tests may
 /// change it before creating a simulation; nothing else writes it.
 extern long tsgi_event_grace;
 

@@ -25,6 +25,7 @@ static tsg_model *storm_grid(void) {
 
 /* Run @p m to t, the final node positions into xyz, the statistics into st. */
 static int run(const tsg_model *m, double rtol, long grace, double t, double *xyz, tsg_stats *st) {
+  const long grace0 = tsgi_event_grace;
   tsg_sim_options o = tsg_default_sim_options();
   o.method = TSG_METHOD_DP45;
   o.rtol = rtol;
@@ -43,7 +44,7 @@ static int run(const tsg_model *m, double rtol, long grace, double t, double *xy
   if (!rc) rc = tsg_sim_get_state(s, xyz, NULL);
   tsg_sim_get_stats(s, st);
   tsg_sim_destroy(&s);
-  tsgi_event_grace = 100;
+  tsgi_event_grace = grace0;
   return rc ? -1 : 0;
 }
 
@@ -101,6 +102,7 @@ static void storm_checkpoint(void) {
   tsg_sim_options o = tsg_default_sim_options();
   o.rtol = 1e-6;
   o.atol = 1e-8;
+  const long grace0 = tsgi_event_grace;
   tsgi_event_grace = 0;
   tsg_sim *s1 = NULL, *s2 = NULL;
   CHECK_OK(tsg_sim_create(m, &o, &s1, NULL, 0));
@@ -117,7 +119,7 @@ static void storm_checkpoint(void) {
     MEASURE("resumed in the storm: max node difference (m)", max_dist(a, b, info.nodes));
     CHECK(memcmp(a, b, sizeof(double) * n3) == 0);
   }
-  tsgi_event_grace = 100;
+  tsgi_event_grace = grace0;
   remove(path);
   tsg_sim_destroy(&s1);
   tsg_sim_destroy(&s2);
