@@ -24,8 +24,9 @@
  *
  * Event storms. Each located event costs a step (the one that crossed it is cut at the
  * root) and a search over every root function, and in a large net of strings that slacken
- * and tighten the events grow with the strings: a 3,000-bar grid met 8,800 of them in
- * 1 s, where dp45 takes 540 steps, so the cost grew as the square of the size. So when
+ * and tighten the events grow with the strings: a 3,000-bar grid took 8,823 steps in 1 s,
+ * nearly each ended at a switch, where dp45 takes 540 without them, so the cost grew as
+ * the square of the size. So when
  * the events located exceed one per TSGI_STORM_RATIO steps that ended on no root, plus
  * tsgi_event_grace, the string roots rest (g = 1, no search) and steps cross string kinks
  * under the error control alone, until the plain steps catch up; the ground's roots are

@@ -75,7 +75,7 @@ static void storm_rule_and_accuracy(void) {
     MEASURE("storm rule: steps", (double)ss.steps);
     MEASURE("storm rule: right-hand sides", (double)ss.rhs_evals);
     CHECK(sa.events > sa.steps - sa.events); /* a storm indeed */
-    CHECK(ss.events <= (ss.steps - ss.events) / TSGI_STORM_RATIO + 1);
+    CHECK((double)ss.events <= (double)(ss.steps - ss.events) / TSGI_STORM_RATIO + 1);
     CHECK(ss.rhs_evals < sa.rhs_evals);
     const double ea = max_dist(all, ref, nn), es = max_dist(storm, ref, nn);
     MEASURE("every switch located: max node error at 0.1 s (m)", ea);
