@@ -1397,8 +1397,28 @@ static const char *single_quoted_text(loader *L, struct fy_token *tok, const cha
   return out;
 }
 
+/* Line breaks to LF in place (CR LF and a lone CR are breaks in YAML 1.2 and in JSON's
+ * white space, and scalars read every break as LF): lines and the columns of every token
+ * stay. libfyaml 0.7.12 leaks a buffer on a double-quoted scalar over many CR LF breaks
+ * (a fuzz finding, fuzz/corpus/loader/crlf-quoted-leak.yaml); it never sees a CR. buf
+ * has len + 1 bytes. Returns the new length. */
+static size_t breaks_to_lf(char *buf, size_t len) {
+  size_t k = 0;
+  for (size_t i = 0; i < len; i++) {
+    if (buf[i] == '\r') {
+      buf[k++] = '\n';
+      if (i + 1 < len && buf[i + 1] == '\n') i++;
+    } else {
+      buf[k++] = buf[i];
+    }
+  }
+  buf[k] = 0; /* as after reading (libfyaml may look one byte past the end) */
+  return k;
+}
+
 static int parse_tree(loader *L, const char *buf, size_t len, int json) {
-  tsgi_prescan_result pre; /* bounded loading: src/io/prescan.c (buf is the loader's copy) */
+  len = breaks_to_lf((char *)buf, len); /* buf is the loader's copy */
+  tsgi_prescan_result pre;              /* bounded loading: src/io/prescan.c */
   if (tsgi_prescan((char *)buf, len, LOAD_MAX_DEPTH, &pre))
     return fail_pos(L, TSG_ERR_INPUT, pre.line, pre.col, "%s", pre.message), 1;
   struct fy_diag_cfg dc;

@@ -537,6 +537,33 @@ static void test_raw_bytes(void) {
                               "bars: [{nodes: [1, 2], mass: 1_000, diameter: 0.01}]\n";
   CHECK(load_text("under.yaml", under, sizeof under - 1, err, sizeof err) == TSG_ERR_INPUT);
   CHECK(strcmp(err, "3:30: error: bar 1: mass must be a number, got '1_000'") == 0);
+  /* CR LF and lone CR line breaks: the same model as with LF, errors at the same place */
+  static const char lf[] = "format: tsgflow/1\nname: \"two\n\n  lines\"\nnodes: [[0, 0, 0],\n"
+                           "  [1, 0, 0]]\nbars: [{nodes: [1, 2], mass: 1, diameter: 0.01}]\n";
+  static const char crlf[] = "format: tsgflow/1\r\nname: \"two\r\n\r\n  lines\"\r\nnodes: "
+                             "[[0, 0, 0],\r\n  [1, 0, 0]]\r\nbars: [{nodes: [1, 2], mass: 1, "
+                             "diameter: 0.01}]\r\n";
+  static const char cr[] = "format: tsgflow/1\rname: \"two\r\r  lines\"\rnodes: [[0, 0, 0],\r"
+                           "  [1, 0, 0]]\rbars: [{nodes: [1, 2], mass: 1, diameter: 0.01}]\r";
+  tsg_model *ml = NULL, *mc = NULL, *mr = NULL;
+  CHECK(load_text_keep("lf.yaml", lf, sizeof lf - 1, err, sizeof err, &ml) == TSG_OK);
+  CHECK(load_text_keep("crlf.yaml", crlf, sizeof crlf - 1, err, sizeof err, &mc) == TSG_OK);
+  CHECK(load_text_keep("cr.yaml", cr, sizeof cr - 1, err, sizeof err, &mr) == TSG_OK);
+  if (ml && mc && mr) {
+    CHECK_OK(tsg_model_finalize(ml));
+    CHECK_OK(tsg_model_finalize(mc));
+    CHECK_OK(tsg_model_finalize(mr));
+    check_same_model(ml, mc, "crlf");
+    check_same_model(ml, mr, "cr");
+  }
+  tsg_model_destroy(&ml);
+  tsg_model_destroy(&mc);
+  tsg_model_destroy(&mr);
+  static const char bad_crlf[] = "format: tsgflow/1\r\nnodes: [[0, 0, 0], [1, 0, 0]]\r\n"
+                                 "bars: [{nodes: [1, 2], mass: 1_000, diameter: 0.01}]\r\n";
+  CHECK(load_text("bad_crlf.yaml", bad_crlf, sizeof bad_crlf - 1, err, sizeof err) ==
+        TSG_ERR_INPUT);
+  CHECK(strcmp(err, "3:30: error: bar 1: mass must be a number, got '1_000'") == 0);
 }
 
 /* The complete models shown in docs/model-format.md (its yaml blocks that start with
