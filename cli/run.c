@@ -481,6 +481,10 @@ static void print_report(const run_ctx *c, const tsg_run_summary *sum) {
          sum->stats.steps, sum->stats.rhs_evals);
   printf("max bar-length error %.3g m, max constraint error %.3g m\n",
          sum->stats.max_bar_length_error, sum->stats.max_constraint_error);
+  if (sum->stats.storm_steps > 0)
+    printf("event storm: string slack/taut switches were left to the error control in %ld of "
+           "%ld steps (%ld switches located; docs/numerics.md 4.4)\n",
+           sum->stats.storm_steps, sum->stats.steps, sum->stats.events);
   if (sum->stats.first_ground_contact >= 0)
     printf("first ground contact at t = %.6f s\n", sum->stats.first_ground_contact);
   double works = e1->work_damping + e1->work_fluid + e1->work_ground + e1->work_friction;

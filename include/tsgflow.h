@@ -514,7 +514,9 @@ typedef struct {
   double max_constraint_error; ///< m, largest |P n − d| seen
   double first_ground_contact; ///< s, first time a node was below the ground; < 0 if never
   double last_step;            ///< s, last step size
-  long events; ///< non-smooth switches located and restarted at (slack/taut, contact, ...)
+  long events;      ///< non-smooth switches located and restarted at (slack/taut, contact, ...)
+  long storm_steps; ///< steps with the string switches left to the error control (an event
+                    ///< storm, docs/numerics.md §4.4), since creation or the last restore
 } tsg_stats;
 
 /// Thread model. A simulation is used by one thread at a time: separate handles may run

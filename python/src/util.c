@@ -95,8 +95,9 @@ PyObject *pytsg_energy_dict(const tsg_energy *e) {
 }
 
 PyObject *pytsg_stats_dict(const tsg_stats *s) {
-  return Py_BuildValue("{s:l,s:l,s:l,s:d,s:d,s:N,s:d}", "steps", s->steps, "rhs_evals",
-                       s->rhs_evals, "failed_steps", s->failed_steps, "max_bar_length_error",
+  return Py_BuildValue("{s:l,s:l,s:l,s:l,s:l,s:d,s:d,s:N,s:d}", "steps", s->steps, "rhs_evals",
+                       s->rhs_evals, "failed_steps", s->failed_steps, "events", s->events,
+                       "storm_steps", s->storm_steps, "max_bar_length_error",
                        s->max_bar_length_error, "max_constraint_error", s->max_constraint_error,
                        "first_ground_contact",
                        s->first_ground_contact >= 0 ? PyFloat_FromDouble(s->first_ground_contact)

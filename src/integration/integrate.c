@@ -763,6 +763,7 @@ static tsg_status adaptive_steps(tsg_sim *s, double t) {
       return st;
     }
     s->tn = tret;
+    s->storm_steps += s->ev_strings_off;
     const int storm = storm_changed(s);
     if (root || storm) {
       /* restart at the switch: no step straddles it; outputs up to it come first (and
@@ -970,6 +971,7 @@ tsg_status tsg_sim_get_stats(const tsg_sim *s, tsg_stats *st) {
   st->max_constraint_error = s->max_con_err;
   st->first_ground_contact = s->first_contact;
   st->events = s->events;
+  st->storm_steps = s->storm_steps;
   return TSG_OK;
 }
 

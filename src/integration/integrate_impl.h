@@ -60,6 +60,7 @@ struct tsg_sim {
   double *ev_side;        /* per string: +δ taut, −δ slack at the last (re)start (events.c) */
   int ev_armed;           /* ev_side holds the sides of the current integrator start */
   int ev_strings_off;     /* an event storm: the string roots rest (tsgi_event_storm) */
+  long storm_steps;       /* steps taken while they rested */
   double *fxyz, *fvel;    /* file-node scratch for the controller */
   tsg_controller_fn ctrl;
   void *ctrl_user;

@@ -223,6 +223,8 @@ static int summary_fill(FILE *f, void *ctx) {
           s->info.nodes, s->info.bars, s->info.strings, s->info.dof);
   fprintf(f, ",\n  \"steps\": %ld,\n  \"rhs_evals\": %ld,\n  \"failed_steps\": %ld", s->stats.steps,
           s->stats.rhs_evals, s->stats.failed_steps);
+  fprintf(f, ",\n  \"events\": %ld,\n  \"storm_steps\": %ld", s->stats.events,
+          s->stats.storm_steps);
   fputs(",\n  \"wall_seconds\": ", f);
   jnum(f, s->wall_seconds);
   fputs(",\n  \"max_bar_length_error\": ", f);

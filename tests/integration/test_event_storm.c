@@ -74,7 +74,9 @@ static void storm_rule_and_accuracy(void) {
     MEASURE("storm rule: events", (double)ss.events);
     MEASURE("storm rule: steps", (double)ss.steps);
     MEASURE("storm rule: right-hand sides", (double)ss.rhs_evals);
+    MEASURE("storm rule: steps with the string roots resting", (double)ss.storm_steps);
     CHECK(sa.events > sa.steps - sa.events); /* a storm indeed */
+    CHECK(sa.storm_steps == 0 && ss.storm_steps > 0);
     CHECK((double)ss.events <= (double)(ss.steps - ss.events) / TSGI_STORM_RATIO + 1);
     CHECK(ss.rhs_evals < sa.rhs_evals);
     const double ea = max_dist(all, ref, nn), es = max_dist(storm, ref, nn);
