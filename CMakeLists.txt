@@ -51,6 +51,19 @@ endif()
 if(TSG_WERROR)
   list(APPEND TSG_WARN -Werror)
 endif()
+# Optimisation (measured in docs/benchmarks.md §2): -O3 in RelWithDebInfo too (CMake's
+# default there is -O2, where the class-1 right-hand side took 85 ns per bar against 64),
+# GCC's basic-block vectoriser off in the library (tsg_library: its packing of 3-vectors
+# cost 2 ns per bar) and link-time optimisation in Release builds (3 ns more).
+add_compile_options($<$<CONFIG:RelWithDebInfo>:-O3>)
+option(TSG_LTO "Link-time optimisation in Release builds" ON)
+if(TSG_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT TSG_SANITIZE)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT tsg_ipo LANGUAGES C)
+  if(tsg_ipo)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  endif()
+endif()
 set(TSG_SAN_FLAGS "")
 if(TSG_SANITIZE)
   set(TSG_SAN_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -74,7 +87,8 @@ function(tsg_library name type)
   target_include_directories(${name}
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src ${KLU_INCLUDE})
-  target_compile_options(${name} PRIVATE ${TSG_WARN} -ffp-contract=off)
+  target_compile_options(${name} PRIVATE ${TSG_WARN} -ffp-contract=off
+                         $<$<C_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
   target_link_libraries(${name} PRIVATE ${TSG_PRIVATE_LIBS})
   set_target_properties(${name} PROPERTIES OUTPUT_NAME tsgflow)
