@@ -350,7 +350,7 @@ static int anchored_end(const tsgi_dyn *d, int i) {
 static tsg_status sparse_rows(tsgi_dyn *d) {
   sparse_ws *w = &d->sp;
   const int nbody = d->nbody, np = d->np;
-  int *srow = malloc(sizeof(int) * ((size_t)np + 1));
+  int *srow = calloc((size_t)np + 1, sizeof(int)); /* 0: in S, −1: an anchored bar's */
   w->anchor = malloc((size_t)d->nb + 1);
   w->row_of = malloc(sizeof(int) * ((size_t)np + 1));
   w->rhs = calloc((size_t)np + 1, sizeof(double));
@@ -360,8 +360,6 @@ static tsg_status sparse_rows(tsgi_dyn *d) {
     free(srow);
     return TSG_ERR_NOMEM;
   }
-  for (int a = 0; a < np; a++)
-    srow[a] = 0;
   for (int i = 0; i < d->nb; i++) {
     w->anchor[i] = (signed char)anchored_end(d, i);
     if (w->anchor[i] >= 0)

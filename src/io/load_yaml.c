@@ -1373,11 +1373,11 @@ static const char *single_quoted_text(loader *L, struct fy_token *tok, const cha
   size_t k = 0;
   for (size_t i = s; i < e; i++) {
     char c = buf[i];
-    if (c == '\r' || c == '\n') {
+    if (c == '\n') { /* breaks_to_lf left no CR */
       while (k > 0 && (out[k - 1] == ' ' || out[k - 1] == '\t'))
         k--;
       int breaks = 0;
-      while (i < e && (buf[i] == '\r' || buf[i] == '\n' || buf[i] == ' ' || buf[i] == '\t')) {
+      while (i < e && (buf[i] == '\n' || buf[i] == ' ' || buf[i] == '\t')) {
         if (buf[i] == '\n') breaks++;
         i++;
       }
