@@ -77,7 +77,8 @@ static double max_diff(const double *a, const double *b) {
   return e;
 }
 
-static int study(const char *path, double t_end) {
+/* `name` is the model's path in the source tree: the record names no machine's directories. */
+static int study(const char *path, const char *name, double t_end) {
   tsg_model *m = NULL;
   char err[512];
   if (tsg_model_load(path, &m, err, sizeof err)) {
@@ -86,7 +87,7 @@ static int study(const char *path, double t_end) {
   }
   result ref, r;
   if (run(m, TSG_METHOD_DP45, 1e-12, 0, t_end, &ref)) return 1;
-  printf("%s, %g s; reference dp45 rtol 1e-12\n", path, t_end);
+  printf("%s, %g s; reference dp45 rtol 1e-12\n", name, t_end);
   printf("%-8s %10s %8s %10s %12s %12s %12s\n", "method", "h|rtol", "steps", "rhs", "err_pos_m",
          "energy_J", "us/step");
   const double rtols[] = {1e-6, 1e-8};
@@ -112,8 +113,10 @@ static int study(const char *path, double t_end) {
 
 int main(int argc, char **argv) {
   const char *src = argc > 1 ? argv[1] : TSG_SOURCE_DIR;
+  const char *water = "examples/paper/ex1_free_water.yaml";
+  const char *vacuum = "examples/paper/ex1_free_vacuum.yaml";
   char a[4096], b[4096];
-  snprintf(a, sizeof a, "%s/examples/paper/ex1_free_water.yaml", src);
-  snprintf(b, sizeof b, "%s/examples/paper/ex1_free_vacuum.yaml", src);
-  return study(a, 5.0) || study(b, 20.0);
+  snprintf(a, sizeof a, "%s/%s", src, water);
+  snprintf(b, sizeof b, "%s/%s", src, vacuum);
+  return study(a, water, 5.0) || study(b, vacuum, 20.0);
 }

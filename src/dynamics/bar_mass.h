@@ -83,4 +83,20 @@ typedef struct tsg_model tsg_model;
 tsgi_bar_mass tsgi_model_bar_mass(const tsg_model *m, int i, const double *n, double t,
                                   int with_fluid);
 
+/// Node accelerations [n̈1; n̈2] of a uniform bar (vector b, 1/‖b‖² = il2, 1/(mb + mA) =
+/// inv_mt, 1/mb = inv_mb) from F_r and F_b: m⁻¹ = H/(mb + mA) + (I − H)/mb, r̈ = m⁻¹ F_r,
+/// b̈ = 12 m⁻¹ F_b (closed form of eq. 37-38), n1,2 = r ∓ b/2.
+static inline void tsgi_uniform_bar_accel(const double *b, double il2, double inv_mt,
+                                          double inv_mb, const double *Fr, const double *Fb,
+                                          double *acc6) {
+  const double sr = v3_dot(b, Fr) * il2, sb = v3_dot(b, Fb) * il2;
+  for (int k = 0; k < 3; k++) {
+    const double pr = sr * b[k], pb = sb * b[k];
+    const double rdd = inv_mt * (Fr[k] - pr) + inv_mb * pr;
+    const double bdd = inv_mt * (Fb[k] - pb) + inv_mb * pb;
+    acc6[k] = rdd - 6.0 * bdd;
+    acc6[3 + k] = rdd + 6.0 * bdd;
+  }
+}
+
 #endif

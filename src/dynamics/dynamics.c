@@ -44,6 +44,7 @@
 #include "core/vec3.h"
 #include "dynamics/bar_mass.h"
 #include "dynamics/sparse_ldl.h"
+#include "dynamics/lean.h"
 #include "fluid/fluid.h"
 
 /* Dense paths (LU, Π): the paper's A and LAPACK's work arrays. */
@@ -83,6 +84,9 @@ struct tsgi_dyn {
   double *pinv;     /* general: 1/(m + sphere added mass) of each particle */
   unsigned char *fixed_bar; /* bars whose six coordinates are all fixed (a pile, an anchor) */
   double *f, *tau, *fR, *Fr, *Fb, *acc, *fc, *tc; /* stage outputs */
+  int lean;             /* 0: the stages; 1: the lean pass one bar at a time; 2: in pairs */
+  tsgi_lean ln;         /* the lean pass's inputs (lean.h) */
+  tsgi_fluid_coef *fco; /* lean, in a fluid: each bar's fluid constants */
   tsgi_power power;
   double rcond;
   int *bar_row_start, *bar_rows; /* rows of P touching each bar (CSR) */
@@ -138,6 +142,7 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
   free(d->wet);
   free(d->pinv);
   free(d->fixed_bar);
+  free(d->fco);
   free(d->bar_row_start);
   free(d->bar_rows);
   free(d->dn.ipiv);
@@ -464,6 +469,31 @@ static tsg_status alloc_bars(tsgi_dyn *d) {
   return TSG_OK;
 }
 
+/* The lean pass (lean.h) serves uniform bars without rows of P or joint friction, in
+ * vacuum or in a uniform flow without a surface or strips; in a fluid it takes each bar's
+ * constants here. */
+static tsg_status lean_setup(tsgi_dyn *d) {
+  const tsg_model *m = d->m;
+  const tsg_fluid_def *f = &m->fluid;
+  const int uniform = !f->has_surface && !f->strip && f->flow == TSG_FLOW_UNIFORM;
+  d->lean = !d->general && d->np == 0 && m->nfric == 0 && (!f->enabled || uniform) ? 2 : 0;
+  if (!d->lean) return TSG_OK;
+  if (f->enabled) {
+    if (!(d->fco = malloc(sizeof *d->fco * ((size_t)d->nb + 1)))) return TSG_ERR_NOMEM;
+    for (int i = 0; i < d->nb; i++)
+      d->fco[i] = tsgi_fluid_coef_of(f, m->L[i], m->dia[i]);
+  }
+  d->ln = (tsgi_lean){d->nb,  d->inv_mt, d->inv_mb, d->mb12,   d->mA12,
+                      m->mA, d->fco,    f,         m->gravity};
+  return TSG_OK;
+}
+
+int tsgi_dyn_set_lean(tsgi_dyn *d, int mode) {
+  if (!d->ln.inv_mt) return 0;
+  d->lean = mode < 0 ? 0 : mode > 2 ? 2 : mode;
+  return 1;
+}
+
 tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out) {
   if (!m || !out) return TSG_ERR_ARG;
   *out = NULL;
@@ -484,6 +514,7 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
     solver = TSG_SOLVER_SPARSE; /* fastest at every size */
   d->solver = solver;
   tsg_status st = alloc_bars(d);
+  if (!st) st = lean_setup(d);
   if (!st && d->np > 0) st = build_bar_rows(d);
   if (!st && (solver == TSG_SOLVER_LU || solver == TSG_SOLVER_PI)) st = build_dense(d);
   if (!st && solver == TSG_SOLVER_SPARSE) st = build_sparse(d);
@@ -497,25 +528,9 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
 
 /* ---- per-bar mass algebra ------------------------------------------------------------ */
 
-/* m⁻¹ v = H v/(mb + mA) + (I − H) v/mb for bar i. */
-static inline void bar_mass_solve(const tsgi_dyn *d, int i, const double *v, double *out) {
-  const double *b = d->b + 3 * i;
-  const double s = v3_dot(b, v) * d->inv_l2[i], a = d->inv_mt[i], c = d->inv_mb[i];
-  for (int k = 0; k < 3; k++) {
-    double par = s * b[k];
-    out[k] = a * (v[k] - par) + c * par;
-  }
-}
-
-/* Node accelerations of bar i from F_r and F_b (closed form of eq. 37-38). */
+/* Node accelerations of uniform bar i from F_r and F_b. */
 static void bar_accel(const tsgi_dyn *d, int i, const double *Fr, const double *Fb, double *acc6) {
-  double rdd[3], bdd[3];
-  bar_mass_solve(d, i, Fr, rdd);
-  bar_mass_solve(d, i, Fb, bdd);
-  for (int k = 0; k < 3; k++) {
-    acc6[k] = rdd[k] - 6.0 * bdd[k];     /* n1 = r − b/2, b̈ = 12 m⁻¹ F_b */
-    acc6[3 + k] = rdd[k] + 6.0 * bdd[k]; /* n2 = r + b/2 */
-  }
+  tsgi_uniform_bar_accel(d->b + 3 * i, d->inv_l2[i], d->inv_mt[i], d->inv_mb[i], Fr, Fb, acc6);
 }
 
 /* A bar with all six coordinates fixed: its six fixing rows and its length constraint are
@@ -661,7 +676,7 @@ static void stage_geometry(tsgi_dyn *d, const double *n, const double *nd) {
 static void stage_string_forces(tsgi_dyn *d, const double *n, const double *nd) {
   memset(&d->power, 0, sizeof d->power);
   tsgi_nodal_forces(d->m, d->l0, n, nd, d->f, &d->power);
-  memset(d->tau, 0, sizeof(double) * 3 * (size_t)d->nb);
+  if (!d->lean) memset(d->tau, 0, sizeof(double) * 3 * (size_t)d->nb);
 }
 
 /* Fluid force fR at each bar's centre and torque τR (eq. 33-35), with their power. */
@@ -1095,6 +1110,14 @@ static tsg_status stage_solve(tsgi_dyn *d, double *ndd, double *qdd) {
 tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *nd, double *ndd,
                          double *qdd) {
   const int fluid = d->m->fluid.enabled;
+  if (d->lean) {
+    stage_string_forces(d, n, nd);
+    if (fluid) tsgi_fluid_strings(d->m, t, n, nd, d->f, &d->power); /* strings with a diameter */
+    double *acc = ndd ? ndd : d->acc;
+    tsgi_lean_pass(&d->ln, n, nd, d->f, acc, &d->power, d->lean == 2);
+    if (qdd) tsgi_reduce(d->m, acc, qdd);
+    return TSG_OK;
+  }
   stage_geometry(d, n, nd);
   stage_string_forces(d, n, nd);
   if (fluid) stage_fluid(d, t, n, nd);

@@ -32,6 +32,11 @@ void tsgi_dyn_set_rest_lengths(tsgi_dyn *d, const double *l0);
 const double *tsgi_dyn_tc(const tsgi_dyn *d);
 tsgi_power tsgi_dyn_power(const tsgi_dyn *d);
 
+/// For tests: where the lean pass applies (dynamics/lean.h), mode 0 evaluates with the
+/// stages instead, 1 with the lean pass one bar at a time, 2 in pairs (the default).
+/// Returns 0, changing nothing, where it does not apply.
+int tsgi_dyn_set_lean(tsgi_dyn *d, int mode);
+
 /// Entries of the sparse path's factor L (strictly lower; 0 on the other paths): its fill.
 long tsgi_dyn_factor_nnz(const tsgi_dyn *d);
 

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "core/vec3.h"
+#include "fluid/fluid_centre.h"
 #include "model/model_impl.h"
 
 /* Linear deep-water Airy wave travelling along +x: angular frequency, wave number
@@ -170,37 +171,6 @@ static void strip_forces(const tsg_fluid_def *f, const double g[3], double t,
     }
 }
 
-/* The paper's model (eq. 27-29): drag, Taylor friction and torque from the velocity of
- * the bar's centre. */
-static void centre_forces(const tsg_fluid_def *f, const double *vt, const double *vn,
-                          const tsgi_fluid_bar_in *in, double fR[3], double tauR[3]) {
-  const double rho = f->density, mu = f->viscosity, l = in->L, d = in->d;
-  double vn_norm = v3_norm(vn);
-  v3_scale(vn, -f->c_pressure * 0.5 * rho * l * d * vn_norm, fR);                   /* eq. 28 */
-  v3_axpy(-2.7 * f->c_tangential * l * sqrt(rho * mu * d * vn_norm), vt, fR);       /* eq. 27 */
-  v3_scale(in->omega, -f->c_pressure * rho * d * l * l * l * vn_norm / 12.0, tauR); /* eq. 29 */
-}
-
-/* The velocity-dependent added-mass terms of f->added_mass_model (docs/physics.md); the
- * −mA an and −(mA l²/12) ω̇ parts are in the mass matrix. All laws but paper and morison
- * do exactly the work −dT_f/dt with T_f = ½ mA ‖vn‖² + ½ (mA l²/12) ‖ω‖². */
-static void added_mass_coupling(const tsg_fluid_def *f, const tsgi_fluid_bar_in *in,
-                                const double *vt, const double *vn, double fR[3], double tauR[3]) {
-  double c = f->added_mass_model == TSG_ADDED_MASS_PAPER     ? f->c_coupling
-             : f->added_mass_model == TSG_ADDED_MASS_MORISON ? 0.0
-                                                             : 1.0;
-  if (c == 0.0) return;
-  double wxvt[3];
-  v3_cross(in->omega, vt, wxvt);
-  v3_axpy(c * in->mA, wxvt, fR); /* the fluid's normal momentum turning with the bar */
-  if (f->added_mass_model != TSG_ADDED_MASS_KIRCHHOFF) return;
-  double wxb[3], munk[3];
-  v3_cross(in->omega, in->b, wxb);                           /* l (ω × ê) */
-  v3_axpy(in->mA * v3_dot(wxb, vn) * in->inv_l2, in->b, fR); /* mA ((ω × ê)·vn) ê */
-  v3_cross(vt, vn, munk);
-  v3_axpy(-in->mA, munk, tauR); /* Munk moment −mA (vt × vn) */
-}
-
 /* Wave inertia (beyond the paper), strip theory over the wetted segment: per metre the
  * Froude-Krylov force ρ A ∂u/∂t (along the bar too) and the added-mass force m' H ∂u/∂t,
  * added to the force at the centre and the torque about it. */
@@ -313,9 +283,7 @@ static void wetted_bar(const tsg_fluid_def *f, const double g[3], double t,
   if (p_diss) *p_diss += pd;
   v3_scale(in->b, v3_dot(in->b, v) * in->inv_l2, vt);
   v3_sub(v, vt, vn);
-  tsgi_fluid_bar_in iw = *in;
-  iw.mA = in->mA * w->phi;
-  added_mass_coupling(f, &iw, vt, vn, Fa, Ta);
+  tsgi_fluid_coupling(f, in->omega, in->b, in->inv_l2, in->mA * w->phi, vt, vn, Fa, Ta);
   if (f->buoyancy) v3_axpy(-f->density * TSG_PI * 0.25 * in->d * in->d * lw, g, Fa);
   v3_add(fR, Fa, fR);
   if (in->q_axial && !f->strip) /* the lumped forces act at the wetted centre */
@@ -348,15 +316,13 @@ void tsgi_fluid_bar_ex(const tsg_fluid_def *f, const double g[3], double t,
   if (f->strip) {
     strip_forces(f, g, t, in, &whole_bar, fR, tauR, &pd);
   } else {
-    centre_forces(f, vt, vn, in, fR, tauR);
+    const tsgi_fluid_coef c = tsgi_fluid_coef_of(f, in->L, in->d);
+    tsgi_fluid_centre(&c, vt, vn, in->omega, fR, tauR);
     pd = v3_dot(fR, v) + v3_dot(tauR, in->omega); /* drag on the relative motion: <= 0 */
   }
   if (p_diss) *p_diss += pd;
-  added_mass_coupling(f, in, vt, vn, fR, tauR);
-  if (f->buoyancy) { /* beyond: ρ g V, up against gravity */
-    const double volume = TSG_PI * 0.25 * in->d * in->d * in->L;
-    v3_axpy(-f->density * volume, g, fR);
-  }
+  tsgi_fluid_coupling(f, in->omega, in->b, in->inv_l2, in->mA, vt, vn, fR, tauR);
+  if (f->buoyancy) v3_axpy(tsgi_fluid_coef_of(f, in->L, in->d).buoy, g, fR); /* ρ g V, up */
   if (f->flow == TSG_FLOW_WAVE) wave_inertia(f, g, t, in, &whole_bar, fR, tauR);
 }
 

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/v2.h"
 #include "core/vec3.h"
 
 /* Force density of a taut string, γ = k (1 − l0/l) (eq. 44), 0 when slack. */
@@ -36,25 +37,69 @@ static double ground_friction(const tsg_ground_def *gr, double fn, const double 
   return -c * vt * vt;
 }
 
+/* String s's force on its nodes: −(γ + ζ) s on b, the opposite on a (eq. 45), with
+ * ζ = µ (ṡ·s)/l² (eq. 46-48); returns its damping power −ζ ṡ·s. Nothing when slack. */
+static inline double string_force(const tsg_model *m, const double *l0, int s, const double *n,
+                                  const double *nd, double *f) {
+  int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
+  double sv[3], sd[3];
+  v3_sub(n + 3 * b, n + 3 * a, sv);
+  double l2 = v3_dot(sv, sv), l = sqrt(l2);
+  if (!(l > l0[s])) return 0.0; /* slack: no force, no damping */
+  v3_sub(nd + 3 * b, nd + 3 * a, sd);
+  double g = string_gamma(m, l0, s, l);
+  double zeta = m->s_mu[s] * v3_dot(sd, sv) / l2;
+  v3_axpy(-(g + zeta), sv, f + 3 * b);
+  v3_axpy(g + zeta, sv, f + 3 * a);
+  return zeta * v3_dot(sd, sv);
+}
+
+#if TSG_HAVE_V2
+/* Strings s and s + 1 as string_force, lane by lane; the forces are added lane 0 first
+ * (they may share nodes), and *p_damp takes lane 0's power first. */
+static inline void string_pair(const tsg_model *m, const double *l0, int s, const double *n,
+                               const double *nd, double *f, double *p_damp) {
+  const int *nodes = m->s_node + 2 * s;
+  tsg_v2 sv[3], sd[3];
+  for (int k = 0; k < 3; k++) {
+    sv[k] = v2_pair(n + 3 * nodes[1], n + 3 * nodes[3], k) -
+            v2_pair(n + 3 * nodes[0], n + 3 * nodes[2], k);
+    sd[k] = v2_pair(nd + 3 * nodes[1], nd + 3 * nodes[3], k) -
+            v2_pair(nd + 3 * nodes[0], nd + 3 * nodes[2], k);
+  }
+  const tsg_v2 l2 = v2_dot(sv, sv), l = v2_sqrt(l2), r0 = v2_load(l0 + s);
+  const tsg_v2 g = v2_load(m->s_k + s) * (1.0 - r0 / l);
+  const tsg_v2 dsv = v2_dot(sd, sv), zeta = v2_load(m->s_mu + s) * dsv / l2, gz = g + zeta;
+  for (int j = 0; j < 2; j++) {
+    if (!(l[j] > r0[j])) continue;
+    const int a = nodes[2 * j], b = nodes[2 * j + 1];
+    for (int k = 0; k < 3; k++)
+      f[3 * b + k] += -gz[j] * sv[k][j];
+    for (int k = 0; k < 3; k++)
+      f[3 * a + k] += gz[j] * sv[k][j];
+    *p_damp -= zeta[j] * dsv[j];
+  }
+}
+#endif
+
+/* Every string's forces added to f, their damping power to *p_damp. */
+static void string_forces(const tsg_model *m, const double *l0, const double *n, const double *nd,
+                          double *f, double *p_damp) {
+  int s = 0;
+#if TSG_HAVE_V2
+  for (; s + 1 < m->ns; s += 2)
+    string_pair(m, l0, s, n, nd, f, p_damp);
+#endif
+  for (; s < m->ns; s++)
+    *p_damp -= string_force(m, l0, s, n, nd, f);
+}
+
 void tsgi_nodal_forces(const tsg_model *m, const double *l0, const double *n, const double *nd,
                        double *f, tsgi_power *pw) {
   if (!l0) l0 = m->s_l0;
   memcpy(f, m->w, sizeof(double) * (size_t)m->ncoord);
   double p_damp = 0, p_ground = 0;
-  for (int s = 0; s < m->ns; s++) {
-    int a = m->s_node[2 * s], b = m->s_node[2 * s + 1];
-    double sv[3], sd[3];
-    v3_sub(n + 3 * b, n + 3 * a, sv);
-    double l2 = v3_dot(sv, sv), l = sqrt(l2);
-    if (!(l > l0[s])) continue; /* slack: no force, no damping */
-    v3_sub(nd + 3 * b, nd + 3 * a, sd);
-    double g = string_gamma(m, l0, s, l);
-    double zeta = m->s_mu[s] * v3_dot(sd, sv) / l2; /* eq. 46-48 */
-    /* force on b: −(γ + ζ) s, on a the opposite (eq. 45) */
-    v3_axpy(-(g + zeta), sv, f + 3 * b);
-    v3_axpy(g + zeta, sv, f + 3 * a);
-    p_damp -= zeta * v3_dot(sd, sv);
-  }
+  string_forces(m, l0, n, nd, f, &p_damp);
   if (m->ground.enabled) {
     const tsg_ground_def *gr = &m->ground;
     for (int fn = 0; fn < m->n_nodes; fn++) {
