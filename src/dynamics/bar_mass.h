@@ -86,9 +86,8 @@ tsgi_bar_mass tsgi_model_bar_mass(const tsg_model *m, int i, const double *n, do
 /// Node accelerations [n̈1; n̈2] of a uniform bar (vector b, 1/‖b‖² = il2, 1/(mb + mA) =
 /// inv_mt, 1/mb = inv_mb) from F_r and F_b: m⁻¹ = H/(mb + mA) + (I − H)/mb, r̈ = m⁻¹ F_r,
 /// b̈ = 12 m⁻¹ F_b (closed form of eq. 37-38), n1,2 = r ∓ b/2.
-static inline void tsgi_uniform_bar_accel(const double *b, double il2, double inv_mt,
-                                          double inv_mb, const double *Fr, const double *Fb,
-                                          double *acc6) {
+static inline void tsgi_uniform_bar_accel(const double *b, double il2, double inv_mt, double inv_mb,
+                                          const double *Fr, const double *Fb, double *acc6) {
   const double sr = v3_dot(b, Fr) * il2, sb = v3_dot(b, Fb) * il2;
   for (int k = 0; k < 3; k++) {
     const double pr = sr * b[k], pb = sb * b[k];
@@ -96,6 +95,27 @@ static inline void tsgi_uniform_bar_accel(const double *b, double il2, double in
     const double bdd = inv_mt * (Fb[k] - pb) + inv_mb * pb;
     acc6[k] = rdd - 6.0 * bdd;
     acc6[3 + k] = rdd + 6.0 * bdd;
+  }
+}
+
+/// An anchored bar: a uniform bar (mass mb, added mass mA, vector b, 1/‖b‖² = il2) whose
+/// end e (0 or 1) is fixed in x, y and z and which has no other constraint. Its block of
+/// P G Pᵀ is G_ee = H/mb + 4 (I − H)/(mb + mA), of inverse mb H + ¼ (mb + mA)(I − H)
+/// (docs/numerics.md §2). From the unconstrained accelerations acc6 (n̈1; n̈2), writes the
+/// reaction at the fixed end (react: the forces of its x, y, z rows, −G_ee⁻¹ n̈_e), and
+/// moves the free end by −H n̈_e + ½ (I − H) n̈_e; the fixed end's acceleration is zero.
+static inline void tsgi_anchored_accel(const double *b, double il2, double mb, double mA, int e,
+                                       double *acc6, double react[3]) {
+  double *ae = acc6 + 3 * e, *ao = acc6 + 3 * (1 - e), ax[3], an[3];
+  const double s = v3_dot(b, ae) * il2, mq = 0.25 * (mb + mA);
+  for (int k = 0; k < 3; k++) {
+    ax[k] = s * b[k];      /* along the bar */
+    an[k] = ae[k] - ax[k]; /* normal to it */
+    react[k] = -(mb * ax[k] + mq * an[k]);
+  }
+  for (int k = 0; k < 3; k++) {
+    ao[k] += 0.5 * an[k] - ax[k];
+    ae[k] = 0.0;
   }
 }
 

@@ -43,8 +43,8 @@
 
 #include "core/vec3.h"
 #include "dynamics/bar_mass.h"
-#include "dynamics/sparse_ldl.h"
 #include "dynamics/lean.h"
+#include "dynamics/sparse_ldl.h"
 #include "fluid/fluid.h"
 
 /* Dense paths (LU, Π): the paper's A and LAPACK's work arrays. */
@@ -87,6 +87,7 @@ struct tsgi_dyn {
   int lean;             /* 0: the stages; 1: the lean pass one bar at a time; 2: in pairs */
   tsgi_lean ln;         /* the lean pass's inputs (lean.h) */
   tsgi_fluid_coef *fco; /* lean, in a fluid: each bar's fluid constants */
+  double *react;        /* lean with anchored bars: their reactions (3 per bar) */
   tsgi_power power;
   double rcond;
   int *bar_row_start, *bar_rows; /* rows of P touching each bar (CSR) */
@@ -143,6 +144,7 @@ void tsgi_dyn_destroy(tsgi_dyn **pd) {
   free(d->pinv);
   free(d->fixed_bar);
   free(d->fco);
+  free(d->react);
   free(d->bar_row_start);
   free(d->bar_rows);
   free(d->dn.ipiv);
@@ -469,22 +471,29 @@ static tsg_status alloc_bars(tsgi_dyn *d) {
   return TSG_OK;
 }
 
-/* The lean pass (lean.h) serves uniform bars without rows of P or joint friction, in
- * vacuum or in a uniform flow without a surface or strips; in a fluid it takes each bar's
- * constants here. */
+/* The lean pass (lean.h) serves uniform bars without joint friction, in vacuum or in a
+ * uniform flow without a surface or strips, whose only rows of P are anchored bars' (on the
+ * sparse path, where every row is an anchored bar's S is empty); in a fluid it takes each
+ * bar's constants here. */
 static tsg_status lean_setup(tsgi_dyn *d) {
   const tsg_model *m = d->m;
   const tsg_fluid_def *f = &m->fluid;
   const int uniform = !f->has_surface && !f->strip && f->flow == TSG_FLOW_UNIFORM;
-  d->lean = !d->general && d->np == 0 && m->nfric == 0 && (!f->enabled || uniform) ? 2 : 0;
+  const int rows = d->np == 0 || (d->solver == TSG_SOLVER_SPARSE && d->sp.nsp == 0);
+  d->lean = !d->general && rows && m->nfric == 0 && (!f->enabled || uniform) ? 2 : 0;
   if (!d->lean) return TSG_OK;
   if (f->enabled) {
     if (!(d->fco = malloc(sizeof *d->fco * ((size_t)d->nb + 1)))) return TSG_ERR_NOMEM;
     for (int i = 0; i < d->nb; i++)
       d->fco[i] = tsgi_fluid_coef_of(f, m->L[i], m->dia[i]);
   }
-  d->ln = (tsgi_lean){d->nb,  d->inv_mt, d->inv_mb, d->mb12,   d->mA12,
-                      m->mA, d->fco,    f,         m->gravity};
+  d->ln = (tsgi_lean){d->nb, d->inv_mt, d->inv_mb, d->mb12,    d->mA12, m->mb,
+                      m->mA, d->fco,    f,         m->gravity, NULL,    NULL};
+  if (d->np > 0) {
+    if (!(d->react = calloc(3 * (size_t)d->nb, sizeof(double)))) return TSG_ERR_NOMEM;
+    d->ln.anchor = d->sp.anchor;
+    d->ln.react = d->react;
+  }
   return TSG_OK;
 }
 
@@ -514,10 +523,10 @@ tsg_status tsgi_dyn_create(const tsg_model *m, tsg_solver solver, tsgi_dyn **out
     solver = TSG_SOLVER_SPARSE; /* fastest at every size */
   d->solver = solver;
   tsg_status st = alloc_bars(d);
-  if (!st) st = lean_setup(d);
   if (!st && d->np > 0) st = build_bar_rows(d);
   if (!st && (solver == TSG_SOLVER_LU || solver == TSG_SOLVER_PI)) st = build_dense(d);
   if (!st && solver == TSG_SOLVER_SPARSE) st = build_sparse(d);
+  if (!st) st = lean_setup(d);
   if (st) {
     tsgi_dyn_destroy(&d);
     return st;
@@ -984,27 +993,21 @@ static void schur_assemble(tsgi_dyn *d) {
   }
 }
 
-/* Anchored bar i with end e fixed: the reaction f = −G_ee⁻¹ n̈_e stops that end. For the
- * uniform bar G_ee = H/mb + 4(I − H)/(mb + mA) (bar_accel with one end loaded), so
- * f = −(mb H + (mb + mA)/4 (I − H)) n̈_e, and the other end gains G_oe f = −H n̈_e +
- * ½ (I − H) n̈_e, whatever the masses. Its rows of tc are f's components. */
-static void anchored_solve(tsgi_dyn *d, int i, int e) {
-  const double *b = d->b + 3 * i;
-  double *ae = d->acc + 6 * i + 3 * e, *ao = d->acc + 6 * i + 3 * (1 - e), ax[3], an[3];
-  const double s = v3_dot(b, ae) * d->inv_l2[i], mb = d->m->mb[i];
-  const double mq = 0.25 * (mb + d->m->mA[i]);
-  for (int k = 0; k < 3; k++) {
-    ax[k] = s * b[k];      /* H n̈_e */
-    an[k] = ae[k] - ax[k]; /* (I − H) n̈_e */
-  }
+/* The constraint forces of anchored bar i's rows from the reaction at its fixed end e. */
+static void anchored_rows(tsgi_dyn *d, int i, int e, const double react[3]) {
   for (int p = d->bar_row_start[i]; p < d->bar_row_start[i + 1]; p++) {
-    const int a = d->bar_rows[p], k = d->m->prow[a].plus - 6 * i - 3 * e;
-    d->tc[a] = -(mb * ax[k] + mq * an[k]);
+    const int a = d->bar_rows[p];
+    d->tc[a] = react[d->m->prow[a].plus - 6 * i - 3 * e];
   }
-  for (int k = 0; k < 3; k++) {
-    ao[k] += 0.5 * an[k] - ax[k];
-    ae[k] = 0.0;
-  }
+}
+
+/* Anchored bar i with end e fixed: the reaction stops that end (tsgi_anchored_accel, the
+ * closed inverse of its block of S); its rows of tc are the reaction's components. */
+static void anchored_solve(tsgi_dyn *d, int i, int e) {
+  double react[3];
+  tsgi_anchored_accel(d->b + 3 * i, d->inv_l2[i], d->m->mb[i], d->m->mA[i], e, d->acc + 6 * i,
+                      react);
+  anchored_rows(d, i, e, react);
 }
 
 /* The rows in S: tc = S⁻¹ (−P M⁻¹ φ), then the accelerations of the bodies they touch. */
@@ -1115,6 +1118,9 @@ tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *n
     if (fluid) tsgi_fluid_strings(d->m, t, n, nd, d->f, &d->power); /* strings with a diameter */
     double *acc = ndd ? ndd : d->acc;
     tsgi_lean_pass(&d->ln, n, nd, d->f, acc, &d->power, d->lean == 2);
+    if (d->ln.anchor)
+      for (int i = 0; i < d->nb; i++)
+        if (d->sp.anchor[i] >= 0) anchored_rows(d, i, d->sp.anchor[i], d->react + 3 * i);
     if (qdd) tsgi_reduce(d->m, acc, qdd);
     return TSG_OK;
   }

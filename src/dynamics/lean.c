@@ -44,8 +44,8 @@ static inline void lean_added_mass_power(const tsgi_lean *L, int i, const double
   *p -= L->mA12[i] * v3_dot(t1, om);
 }
 
-static void lean_bar(const tsgi_lean *L, int i, const double *n, const double *nd,
-                     const double *f, double *acc, lean_sums *p) {
+static void lean_bar(const tsgi_lean *L, int i, const double *n, const double *nd, const double *f,
+                     double *acc, lean_sums *p) {
   const double *x = n + 6 * i, *v = nd + 6 * i, *f1 = f + 6 * i, *f2 = f1 + 3;
   double b[3], bd[3], om[3], rd[3], fR[3], tf[3], tau[3] = {0, 0, 0};
   v3_sub(x + 3, x, b);
@@ -69,6 +69,8 @@ static void lean_bar(const tsgi_lean *L, int i, const double *n, const double *n
   v3_axpy(-L->mb12[i] * v3_dot(bd, bd) * il2, b, Fb);
   v3_axpy(-il2, bxt, Fb);
   tsgi_uniform_bar_accel(b, il2, L->inv_mt[i], L->inv_mb[i], Fr, Fb, acc + 6 * i);
+  if (L->anchor && L->anchor[i] >= 0)
+    tsgi_anchored_accel(b, il2, L->mb[i], L->mA[i], L->anchor[i], acc + 6 * i, L->react + 3 * i);
   if (L->fco && L->mA[i] != 0) lean_added_mass_power(L, i, b, il2, om, rd, acc + 6 * i, &p->am);
 }
 
@@ -132,9 +134,8 @@ static inline void pair_fluid(const tsgi_lean *L, int i, const pair_geometry *g,
 }
 
 /* tsgi_uniform_bar_accel for both lanes, stored to acc + 6 i. */
-static inline void pair_accel(const tsgi_lean *L, int i, const pair_geometry *g,
-                              const tsg_v2 *Fr, const tsg_v2 *Fb, tsg_v2 *a1, tsg_v2 *a2,
-                              double *acc) {
+static inline void pair_accel(const tsgi_lean *L, int i, const pair_geometry *g, const tsg_v2 *Fr,
+                              const tsg_v2 *Fb, tsg_v2 *a1, tsg_v2 *a2, double *acc) {
   const tsg_v2 inv_mt = v2_load(L->inv_mt + i), inv_mb = v2_load(L->inv_mb + i);
   const tsg_v2 sr = v2_dot(g->b, Fr) * g->il2, sb = v2_dot(g->b, Fb) * g->il2;
   for (int k = 0; k < 3; k++) {
@@ -168,8 +169,20 @@ static inline void pair_added_mass_power(const tsgi_lean *L, int i, const pair_g
     }
 }
 
-static void lean_pair(const tsgi_lean *L, int i, const double *n, const double *nd,
-                      const double *f, double *acc, lean_sums *p) {
+/* The anchored bars of the pair: tsgi_anchored_accel on their stored accelerations. */
+static void pair_anchor(const tsgi_lean *L, int i, const pair_geometry *g, double *acc) {
+  for (int j = 0; j < 2; j++) {
+    const int e = L->anchor[i + j];
+    if (e < 0) continue;
+    double b[3];
+    v2_lane3(g->b, j, b);
+    tsgi_anchored_accel(b, g->il2[j], L->mb[i + j], L->mA[i + j], e, acc + 6 * (i + j),
+                        L->react + 3 * (i + j));
+  }
+}
+
+static void lean_pair(const tsgi_lean *L, int i, const double *n, const double *nd, const double *f,
+                      double *acc, lean_sums *p) {
   const double *f0 = f + 6 * i, *f1 = f0 + 6;
   pair_geometry g;
   pair_geometry_of(n + 6 * i, n + 6 * i + 6, nd + 6 * i, nd + 6 * i + 6, L->fco != NULL, &g);
@@ -191,6 +204,11 @@ static void lean_pair(const tsgi_lean *L, int i, const double *n, const double *
   v2_axpy3(-g.il2, bxt, Fb);
   tsg_v2 a1[3], a2[3];
   pair_accel(L, i, &g, Fr, Fb, a1, a2, acc);
+  if (L->anchor && (L->anchor[i] >= 0 || L->anchor[i + 1] >= 0)) {
+    pair_anchor(L, i, &g, acc);
+    v2_pair3(acc + 6 * i, acc + 6 * i + 6, a1);
+    v2_pair3(acc + 6 * i + 3, acc + 6 * i + 9, a2);
+  }
   if (L->fco) pair_added_mass_power(L, i, &g, a1, a2, &p->am);
 }
 #endif

@@ -1,8 +1,8 @@
 /* The lean pass: the per-bar stages of one evaluation (geometry, fluid, right-hand sides,
  * closed-form accelerations, added-mass power) in one pass, for the commonest models:
- * uniform bars, no rows of P, no joint friction, vacuum or a uniform flow without free
- * surface or strips. Bars go two at a time (core/v2.h), each lane doing the scalar code's
- * operations, so the results are the staged path's to the bit (tests/dynamics/
+ * uniform bars, no rows of P but those of anchored bars, no joint friction, vacuum or a
+ * uniform flow without free surface or strips. Bars go two at a time (core/v2.h), each lane doing
+ * the scalar code's operations, so the results are the staged path's to the bit (tests/dynamics/
  * test_lean.c). */
 #ifndef TSG_LEAN_H
 #define TSG_LEAN_H
@@ -10,14 +10,19 @@
 #include "fluid/fluid_centre.h"
 #include "forces/forces.h"
 
-/// What the pass reads besides the state: per bar 1/(mb + mA), 1/mb, mb/12, mA/12, mA and,
-/// in a fluid, the fluid constants (fco NULL in vacuum).
+/// What the pass reads besides the state: per bar 1/(mb + mA), 1/mb, mb/12, mA/12, mb, mA
+/// and, in a fluid, the fluid constants (fco NULL in vacuum). Where bars are anchored
+/// (bar_mass.h, tsgi_anchored_accel; the model's only rows), anchor gives each bar's fixed
+/// end (or −1) and the pass writes each anchored bar's reaction to react (3 per bar);
+/// anchor NULL: none.
 typedef struct {
   int nb;
-  const double *inv_mt, *inv_mb, *mb12, *mA12, *mA;
+  const double *inv_mt, *inv_mb, *mb12, *mA12, *mb, *mA;
   const tsgi_fluid_coef *fco;
   const tsg_fluid_def *fluid;
   const double *gravity;
+  const signed char *anchor;
+  double *react;
 } tsgi_lean;
 
 /// Node accelerations acc (6 nb) from positions n, velocities nd and nodal forces f

@@ -31,9 +31,9 @@ static inline tsgi_fluid_coef tsgi_fluid_coef_of(const tsg_fluid_def *f, double 
 static inline void tsgi_fluid_centre(const tsgi_fluid_coef *c, const double *vt, const double *vn,
                                      const double *omega, double fR[3], double tauR[3]) {
   const double vn_norm = v3_norm(vn);
-  v3_scale(vn, c->drag * vn_norm, fR);                             /* eq. 28 */
-  v3_axpy(c->taylor * sqrt(c->taylor_arg * vn_norm), vt, fR);      /* eq. 27 */
-  v3_scale(omega, c->torque * vn_norm / 12.0, tauR);               /* eq. 29 */
+  v3_scale(vn, c->drag * vn_norm, fR);                        /* eq. 28 */
+  v3_axpy(c->taylor * sqrt(c->taylor_arg * vn_norm), vt, fR); /* eq. 27 */
+  v3_scale(omega, c->torque * vn_norm / 12.0, tauR);          /* eq. 29 */
 }
 
 /* Factor of mA (ω × vt) in the force of law f->added_mass_model. */
@@ -46,9 +46,9 @@ static inline double tsgi_fluid_coupling_factor(const tsg_fluid_def *f) {
 /* The velocity-dependent added-mass terms (docs/physics.md); the −mA an and −(mA l²/12) ω̇
  * parts are in the mass matrix. All laws but paper and morison do exactly the work −dT_f/dt
  * with T_f = ½ mA ‖vn‖² + ½ (mA l²/12) ‖ω‖². b is the bar vector, inv_l2 = 1/‖b‖². */
-static inline void tsgi_fluid_coupling(const tsg_fluid_def *f, const double *omega,
-                                       const double *b, double inv_l2, double mA, const double *vt,
-                                       const double *vn, double fR[3], double tauR[3]) {
+static inline void tsgi_fluid_coupling(const tsg_fluid_def *f, const double *omega, const double *b,
+                                       double inv_l2, double mA, const double *vt, const double *vn,
+                                       double fR[3], double tauR[3]) {
   const double c = tsgi_fluid_coupling_factor(f);
   if (c == 0.0) return;
   double wxvt[3];
@@ -56,8 +56,8 @@ static inline void tsgi_fluid_coupling(const tsg_fluid_def *f, const double *ome
   v3_axpy(c * mA, wxvt, fR); /* the fluid's normal momentum turning with the bar */
   if (f->added_mass_model != TSG_ADDED_MASS_KIRCHHOFF) return;
   double wxb[3], munk[3];
-  v3_cross(omega, b, wxb);                           /* l (ω × ê) */
-  v3_axpy(mA * v3_dot(wxb, vn) * inv_l2, b, fR);     /* mA ((ω × ê)·vn) ê */
+  v3_cross(omega, b, wxb);                       /* l (ω × ê) */
+  v3_axpy(mA * v3_dot(wxb, vn) * inv_l2, b, fR); /* mA ((ω × ê)·vn) ê */
   v3_cross(vt, vn, munk);
   v3_axpy(-mA, munk, tauR); /* Munk moment −mA (vt × vn) */
 }

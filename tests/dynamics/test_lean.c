@@ -2,12 +2,13 @@
  * taken two at a time against the tension law.
  *
  * 1. The lean pass, one bar at a time and in pairs, must give the staged evaluation's
- *    accelerations and powers bit for bit: both evaluate the same formulas in the same
- *    order, so any difference is a bug in the rewrite (this is a check of the rewrite, not
- *    of the physics, which the analytic tests check on the staged path). Models: free
- *    towers of odd and even bar counts (the pairs' tail), the expanded octahedron, a prism
- *    and a free grid, in vacuum and in water with a current, buoyancy and every added-mass law, at
- *    perturbed states where some strings are slack.
+ *    accelerations, powers and (anchored bars) constraint forces bit for bit: both
+ *    evaluate the same formulas in the same order, so any difference is a bug in the
+ *    rewrite (a check of the rewrite, not of the physics, which the analytic tests check
+ *    on the staged path). Models: free towers of odd and even bar counts (the pairs'
+ *    tail), the expanded octahedron, a prism, a free grid, and anchored bars (Ex. 1's
+ *    prism, a tower and a grid on fixed nodes); in vacuum and in water with a current,
+ *    buoyancy and every added-mass law; at perturbed states where some strings are slack.
  * 2. The nodal forces (strings in pairs) against Σ ±t s/l with each taut string's tension
  *    t = k (l − l0) + µ ṡ·s/l (another arrangement of eq. 44-48): within 1e-12 of the
  *    largest force. */
@@ -29,7 +30,8 @@ static int same_power(tsgi_power a, tsgi_power b) {
 }
 
 /* Nodal forces from the tensions, compared with tsgi_nodal_forces. */
-static double string_force_error(const tsg_model *m, const double *n, const double *nd, int *slack) {
+static double string_force_error(const tsg_model *m, const double *n, const double *nd,
+                                 int *slack) {
   const size_t nc = (size_t)m->ncoord;
   double *f = calloc(nc, sizeof(double)), *g = malloc(sizeof(double) * nc);
   tsgi_power pw = {0};
@@ -82,10 +84,11 @@ static void compare(const char *name, tsg_model *m) {
   }
   const size_t nc = (size_t)m->ncoord;
   double *n = malloc(sizeof(double) * nc), *nd = malloc(sizeof(double) * nc);
-  double *a[3], *q[3];
+  double *a[3], *q[3], *tc[3];
   for (int k = 0; k < 3; k++) {
     a[k] = malloc(sizeof(double) * nc);
     q[k] = malloc(sizeof(double) * ((size_t)m->nr + 1));
+    tc[k] = malloc(sizeof(double) * ((size_t)m->np + 1));
   }
   int equal = 1, slack = 0;
   double ferr = 0;
@@ -98,18 +101,20 @@ static void compare(const char *name, tsg_model *m) {
     for (int k = 0; k < 3; k++) {
       CHECK_OK(tsgi_dyn_eval(d[k], 0.1 * trial, n, nd, a[k], NULL));
       pw[k] = tsgi_dyn_power(d[k]);
+      memcpy(tc[k], tsgi_dyn_tc(d[k]), sizeof(double) * (size_t)m->np);
       CHECK_OK(tsgi_dyn_eval(d[k], 0.1 * trial, n, nd, NULL, q[k])); /* the reduced output */
     }
     for (int k = 1; k < 3; k++) {
       equal = equal && !memcmp(a[0], a[k], sizeof(double) * nc);
       equal = equal && !memcmp(q[0], q[k], sizeof(double) * (size_t)m->nr);
       equal = equal && same_power(pw[0], pw[k]);
+      equal = equal && !memcmp(tc[0], tc[k], sizeof(double) * (size_t)m->np);
     }
     ferr = fmax(ferr, string_force_error(m, n, nd, &slack));
   }
   char label[200];
-  snprintf(label, sizeof label, "%s (%d bars, %d strings): lean = staged, bit for bit", name,
-           m->nb, m->ns);
+  snprintf(label, sizeof label, "%s (%d bars, %d strings): lean = staged, bit for bit", name, m->nb,
+           m->ns);
   if (!equal) fprintf(stderr, "%s: differs\n", label);
   CHECK(equal);
   snprintf(label, sizeof label, "%s: nodal forces against the tensions (relative)", name);
@@ -121,6 +126,7 @@ static void compare(const char *name, tsg_model *m) {
   for (int k = 0; k < 3; k++) {
     free(a[k]);
     free(q[k]);
+    free(tc[k]);
     tsgi_dyn_destroy(&d[k]);
   }
 }
@@ -154,9 +160,11 @@ static void towers(void) {
       }
       char name[80];
       snprintf(name, sizeof name, "tower, %d stages, %s", stages,
-               env == 0 ? "vacuum" : env == 1 ? "crossflow" : env == 2 ? "kirchhoff, buoyancy"
-                                                : env == 3           ? "morison"
-                                                                     : "paper");
+               env == 0   ? "vacuum"
+               : env == 1 ? "crossflow"
+               : env == 2 ? "kirchhoff, buoyancy"
+               : env == 3 ? "morison"
+                          : "paper");
       compare(name, m);
       tsg_model_destroy(&m);
     }
@@ -184,10 +192,36 @@ static void others(void) {
   tsg_model_destroy(&m);
 }
 
-/* Where the lean pass does not apply, tsgi_dyn_set_lean says so. */
-static void not_lean(void) {
+/* Anchored bars (one end fixed in x, y, z, no other row): the paper's prism of Ex. 1, a
+ * class-1 tower and a grid with their bottom nodes fixed. */
+static void anchored(void) {
+  tsg_model *m = NULL;
+  tsg_prism_def p = tsg_default_prism();
+  p.fix_bottom = 1;
+  p.common = environment(1, 1);
+  CHECK_OK(tsg_generate_prism(&p, &m, NULL, 0));
+  compare("prism, bottom fixed, in water", m);
+  tsg_model_destroy(&m);
   tsg_tower_def tw = tsg_default_tower();
   tw.fix_bottom = 1;
+  tw.common = environment(1, 0);
+  CHECK_OK(tsg_generate_tower(&tw, &m, NULL, 0));
+  compare("tower, bottom fixed, in water", m);
+  tsg_model_destroy(&m);
+  tsg_grid_def g = tsg_default_grid();
+  g.nx = 3;
+  g.ny = 1;
+  g.fix_bottom = 1;
+  g.common = environment(0, 0);
+  CHECK_OK(tsg_generate_grid(&g, &m, NULL, 0));
+  compare("grid 3 x 1, bottom fixed, in vacuum", m);
+  tsg_model_destroy(&m);
+}
+
+/* Where the lean pass does not apply (a class-2 tower's joints), tsgi_dyn_set_lean says so. */
+static void not_lean(void) {
+  tsg_tower_def tw = tsg_default_tower();
+  tw.klass = 2;
   tsg_model *m = NULL;
   CHECK_OK(tsg_generate_tower(&tw, &m, NULL, 0));
   CHECK_OK(tsg_model_finalize(m));
@@ -201,6 +235,7 @@ static void not_lean(void) {
 int main(void) {
   RUN(towers);
   RUN(others);
+  RUN(anchored);
   RUN(not_lean);
   return TSG_TEST_DONE();
 }
