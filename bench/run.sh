@@ -30,12 +30,12 @@ start=$(date +%s)
 
 # ---- 1. cost against size --------------------------------------------------------------
 "$BIN/bench_scale" tower1 3 --no-sim --header | head -1 >"$CSV"
-sim_time() { # simulated interval: 1 s up to 3,000 bars, then shorter (scaled to 1 s)
-  awk -v b="$1" 'BEGIN { t = 3000 / b; if (t > 1) t = 1; if (t < 0.1) t = 0.1; print t }'
-}
+# Every size simulates the same interval, [0.01 s, 1.01 s]: the cost per simulated second
+# depends on the phase of the motion (the grid's early strings switch more often: its
+# 30,000 bars took 690 steps per second over [0.01, 0.11] and 572 over [0.01, 1.01]).
 for kind in tower1 tower2 grid; do
   for b in $SIZES; do
-    "$BIN/bench_scale" "$kind" "$b" --sim-time "$(sim_time "$b")" | tee -a "$CSV" >/dev/null
+    "$BIN/bench_scale" "$kind" "$b" --sim-time 1 | tee -a "$CSV" >/dev/null
     echo "  $kind $b bars done ($(($(date +%s) - start)) s)"
   done
 done

@@ -29,7 +29,10 @@
  * One evaluation is a sequence of stages (tsgi_dyn_eval): geometry (b, ḃ, 1/l², ω per
  * bar, computed once) → string forces (with the constant loads and the ground, forces.c)
  * → fluid (fR, τR per bar) → external torques (joint friction) → per-bar right-hand sides
- * and unconstrained accelerations → constrained solve → powers. Every buffer is allocated
+ * and unconstrained accelerations → constrained solve → powers. The commonest models
+ * (uniform bars, no rows of P but anchored bars', no joint friction, a uniform flow
+ * without surface or strips) take the lean pass instead after the strings (lean.c): every
+ * per-bar stage in one pass, two bars at a time, to the same bits. Every buffer is allocated
  * by tsgi_dyn_create; an evaluation allocates nothing. Divisions by constants (bar masses)
  * are done once there too.
  */
