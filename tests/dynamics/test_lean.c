@@ -68,15 +68,16 @@ static double string_force_error(const tsg_model *m, const double *n, const doub
 
 /* One model: staged, one at a time, pairs. */
 static void compare(const char *name, tsg_model *m) {
-  if (!m || tsg_model_finalize(m)) {
-    CHECK(!"model");
-    return;
-  }
+  const int built = m && tsg_model_finalize(m) == TSG_OK;
+  CHECK(built);
+  if (!built) return;
   tsgi_dyn *d[3] = {NULL, NULL, NULL};
   for (int k = 0; k < 3; k++) {
     CHECK_OK(tsgi_dyn_create(m, TSG_SOLVER_AUTO, &d[k]));
-    if (!d[k] || !tsgi_dyn_set_lean(d[k], k)) {
-      CHECK(!"the lean pass applies");
+    const int applies = d[k] && tsgi_dyn_set_lean(d[k], k);
+    if (!applies) fprintf(stderr, "%s: the lean pass does not apply\n", name);
+    CHECK(applies);
+    if (!applies) {
       for (int j = 0; j <= k; j++)
         tsgi_dyn_destroy(&d[j]);
       return;
