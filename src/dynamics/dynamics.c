@@ -691,9 +691,12 @@ static void stage_string_forces(tsgi_dyn *d, const double *n, const double *nd) 
   if (!d->lean) memset(d->tau, 0, sizeof(double) * 3 * (size_t)d->nb);
 }
 
-/* Fluid force fR at each bar's centre and torque τR (eq. 33-35), with their power. */
+/* Fluid force fR at each bar's centre and torque τR (eq. 33-35), with their power; the
+ * strings with a diameter (H4) first, as in the lean pass, so that both sum the powers in
+ * one order. */
 static void stage_fluid(tsgi_dyn *d, double t, const double *n, const double *nd) {
   const tsg_model *m = d->m;
+  tsgi_fluid_strings(m, t, n, nd, d->f, &d->power);
   for (int i = 0; i < d->nb; i++) {
     double r[3], rd[3], tf[3], *fR = d->fR + 3 * i, *om = d->omega + 3 * i;
     for (int k = 0; k < 3; k++) {
@@ -710,7 +713,6 @@ static void stage_fluid(tsgi_dyn *d, double t, const double *n, const double *nd
     d->power.fluid += v3_dot(fR, rd) + v3_dot(tf, om);
     v3_add(d->tau + 3 * i, tf, d->tau + 3 * i);
   }
-  tsgi_fluid_strings(m, t, n, nd, d->f, &d->power); /* strings with a diameter (H4) */
   if (d->general) tsgi_fluid_spheres(m, t, n, nd, d->f, &d->power);
 }
 

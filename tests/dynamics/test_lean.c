@@ -6,7 +6,8 @@
  *    evaluate the same formulas in the same order, so any difference is a bug in the
  *    rewrite (a check of the rewrite, not of the physics, which the analytic tests check
  *    on the staged path). Models: free towers of odd and even bar counts (the pairs'
- *    tail), the expanded octahedron, a prism, a free grid, and anchored bars (Ex. 1's
+ *    tail), the expanded octahedron, a prism, a free grid, a tower with fluid forces on
+ *    strings, and anchored bars (Ex. 1's
  *    prism, a tower and a grid on fixed nodes); in vacuum and in water with a current,
  *    buoyancy and every added-mass law; at perturbed states where some strings are slack.
  * 2. The nodal forces (strings in pairs) against Σ ±t s/l with each taut string's tension
@@ -182,6 +183,14 @@ static void others(void) {
   p.common = environment(1, 0);
   CHECK_OK(tsg_generate_prism(&p, &m, NULL, 0));
   compare("prism in water", m);
+  tsg_model_destroy(&m);
+  tsg_tower_def tw = tsg_default_tower();
+  tw.common = environment(1, 0);
+  CHECK_OK(tsg_generate_tower(&tw, &m, NULL, 0));
+  for (int s = 0; m && s < m->n_strings; s += 2) /* every other string with a diameter (H4) */
+    m->strings[s].diameter = 0.004;
+  CHECK(m && tsg_model_finalize(m) == TSG_OK && m->n_sdrag > 0);
+  compare("tower in water, strings with a diameter", m);
   tsg_model_destroy(&m);
   tsg_grid_def g = tsg_default_grid();
   g.nx = 3;
