@@ -2,7 +2,10 @@
  * lean bar pass, the strings): GCC's and Clang's vector extension, whose + − × ÷ act lane
  * by lane as IEEE operations, so that each lane gives exactly the scalar code's result.
  * A scalar operand is broadcast. Without the extension (TSG_HAVE_V2 0) those loops run
- * one at a time. */
+ * one at a time. The same bits need the same rounding in both: the library compiles with
+ * -ffp-contract=off (CMakeLists.txt), so that no a·b + c becomes one fused multiply-add in
+ * one form and not the other (with contraction and FMA, e.g. -march=native, they differ
+ * in the last bits). */
 #ifndef TSG_V2_H
 #define TSG_V2_H
 

@@ -20,7 +20,8 @@ void tsgi_dyn_destroy(tsgi_dyn **d);
 tsg_solver tsgi_dyn_solver(const tsgi_dyn *d);
 
 /// Accelerations at (t, n, nd): ndd (6 nb, may be NULL) and the reduced accelerations
-/// qdd = P⊥ᵀ ndd (nr, may be NULL). Returns TSG_ERR_SINGULAR if the constrained system
+/// qdd = P⊥ᵀ ndd (nr, may be NULL); neither may overlap n or nd (the lean pass writes ndd
+/// bar by bar while it reads them). Returns TSG_ERR_SINGULAR if the constrained system
 /// cannot be solved.
 tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *nd, double *ndd,
                          double *qdd);

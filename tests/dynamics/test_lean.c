@@ -8,8 +8,10 @@
  *    on the staged path). Models: free towers of odd and even bar counts (the pairs'
  *    tail), the expanded octahedron, a prism, a free grid, a tower with fluid forces on
  *    strings, and anchored bars (Ex. 1's
- *    prism, a tower and a grid on fixed nodes); in vacuum and in water with a current,
- *    buoyancy and every added-mass law; at perturbed states where some strings are slack.
+ *    prism, a tower and a grid on fixed nodes); every bar and string with its own mass,
+ *    diameter, stiffness and damping; in vacuum and in water with a current, buoyancy and
+ *    every added-mass law, one with the ground; at perturbed states where some strings are
+ *    slack, half of them with actuated rest lengths.
  * 2. The nodal forces (strings in pairs) against Σ ±t s/l with each taut string's tension
  *    t = k (l − l0) + µ ṡ·s/l (another arrangement of eq. 44-48): within 1e-12 of the
  *    largest force. */
@@ -67,8 +69,32 @@ static double string_force_error(const tsg_model *m, const double *n, const doub
   return scale > 0 ? err / scale : err;
 }
 
-/* One model: staged, one at a time, pairs. */
+/* Every bar and string its own constants (a lane taking its neighbour's would show). */
+static void vary_members(tsg_model *m) {
+  for (int i = 0; i < m->n_bars; i++) {
+    m->bars[i].mass *= 1.0 + 0.3 * urand();
+    m->bars[i].diameter *= 1.0 + 0.3 * urand();
+  }
+  for (int s = 0; s < m->n_strings; s++) {
+    m->strings[s].stiffness *= 1.0 + 0.3 * urand();
+    m->strings[s].damping *= 1.0 + 0.3 * urand();
+  }
+}
+
+static int slack_strings(const tsg_model *m, const double *n, const double *l0) {
+  int count = 0;
+  for (int s = 0; s < m->ns; s++) {
+    const double *a = n + 3 * m->s_node[2 * s], *b = n + 3 * m->s_node[2 * s + 1];
+    const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+    count += !(sqrt(dx * dx + dy * dy + dz * dz) > l0[s]);
+  }
+  return count;
+}
+
+/* One model: staged, one at a time, pairs; from the fourth state on with rest lengths of
+ * an actuated copy (tsgi_dyn_set_rest_lengths). */
 static void compare(const char *name, tsg_model *m) {
+  if (m && !m->finalized) vary_members(m);
   const int built = m && tsg_model_finalize(m) == TSG_OK;
   CHECK(built);
   if (!built) return;
@@ -93,8 +119,13 @@ static void compare(const char *name, tsg_model *m) {
     tc[k] = malloc(sizeof(double) * ((size_t)m->np + 1));
   }
   int equal = 1, slack = 0;
-  double ferr = 0;
+  double ferr = 0, *l0 = malloc(sizeof(double) * ((size_t)m->ns + 1));
+  for (int s = 0; s < m->ns; s++)
+    l0[s] = m->s_l0[s] * (1.0 + 0.01 * urand());
   for (int trial = 0; trial < 6; trial++) {
+    if (trial == 3)
+      for (int k = 0; k < 3; k++)
+        tsgi_dyn_set_rest_lengths(d[k], l0);
     for (size_t c = 0; c < nc; c++) {
       n[c] = m->n0[c] + (trial ? 0.02 * urand() : 0.0); /* strings ~4 mm from slack */
       nd[c] = trial ? 0.5 * urand() : 0.0;
@@ -112,7 +143,10 @@ static void compare(const char *name, tsg_model *m) {
       equal = equal && same_power(pw[0], pw[k]);
       equal = equal && !memcmp(tc[0], tc[k], sizeof(double) * (size_t)m->np);
     }
-    ferr = fmax(ferr, string_force_error(m, n, nd, &slack));
+    if (trial < 3 && !m->ground.enabled) /* the reference has strings and loads only */
+      ferr = fmax(ferr, string_force_error(m, n, nd, &slack));
+    else
+      slack += slack_strings(m, n, trial < 3 ? m->s_l0 : l0);
   }
   char label[200];
   snprintf(label, sizeof label, "%s (%d bars, %d strings): lean = staged, bit for bit", name, m->nb,
@@ -125,6 +159,7 @@ static void compare(const char *name, tsg_model *m) {
   CHECK(slack > 0); /* the perturbed states do slacken strings */
   free(n);
   free(nd);
+  free(l0);
   for (int k = 0; k < 3; k++) {
     free(a[k]);
     free(q[k]);
@@ -215,8 +250,9 @@ static void anchored(void) {
   tsg_tower_def tw = tsg_default_tower();
   tw.fix_bottom = 1;
   tw.common = environment(1, 0);
+  tw.common.ground = 1; /* the perturbed states put some nodes below it */
   CHECK_OK(tsg_generate_tower(&tw, &m, NULL, 0));
-  compare("tower, bottom fixed, in water", m);
+  compare("tower, bottom fixed, in water, ground", m);
   tsg_model_destroy(&m);
   tsg_grid_def g = tsg_default_grid();
   g.nx = 3;
