@@ -1115,20 +1115,26 @@ static tsg_status stage_solve(tsgi_dyn *d, double *ndd, double *qdd) {
   return d->solver == TSG_SOLVER_SPARSE ? solve_sparse(d, ndd, qdd) : solve_dense(d, ndd, qdd);
 }
 
+/* The lean path: the strings (with the drag of those with a diameter), then the lean pass,
+ * which writes the accelerations straight into ndd when asked for, and the anchored bars'
+ * constraint forces. */
+static tsg_status eval_lean(tsgi_dyn *d, double t, const double *n, const double *nd, double *ndd,
+                            double *qdd) {
+  stage_string_forces(d, n, nd);
+  if (d->m->fluid.enabled) tsgi_fluid_strings(d->m, t, n, nd, d->f, &d->power);
+  double *acc = ndd ? ndd : d->acc;
+  tsgi_lean_pass(&d->ln, n, nd, d->f, acc, &d->power, d->lean == 2);
+  if (d->ln.anchor)
+    for (int i = 0; i < d->nb; i++)
+      if (d->sp.anchor[i] >= 0) anchored_rows(d, i, d->sp.anchor[i], d->react + 3 * i);
+  if (qdd) tsgi_reduce(d->m, acc, qdd);
+  return TSG_OK;
+}
+
 tsg_status tsgi_dyn_eval(tsgi_dyn *d, double t, const double *n, const double *nd, double *ndd,
                          double *qdd) {
+  if (d->lean) return eval_lean(d, t, n, nd, ndd, qdd);
   const int fluid = d->m->fluid.enabled;
-  if (d->lean) {
-    stage_string_forces(d, n, nd);
-    if (fluid) tsgi_fluid_strings(d->m, t, n, nd, d->f, &d->power); /* strings with a diameter */
-    double *acc = ndd ? ndd : d->acc;
-    tsgi_lean_pass(&d->ln, n, nd, d->f, acc, &d->power, d->lean == 2);
-    if (d->ln.anchor)
-      for (int i = 0; i < d->nb; i++)
-        if (d->sp.anchor[i] >= 0) anchored_rows(d, i, d->sp.anchor[i], d->react + 3 * i);
-    if (qdd) tsgi_reduce(d->m, acc, qdd);
-    return TSG_OK;
-  }
   stage_geometry(d, n, nd);
   stage_string_forces(d, n, nd);
   if (fluid) stage_fluid(d, t, n, nd);
