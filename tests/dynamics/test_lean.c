@@ -207,6 +207,20 @@ static void towers(void) {
     }
 }
 
+/* A 3 x 1 grid of prisms joined by strings, free or on its fixed bottom nodes. */
+static void grid(int fix_bottom, int water, const char *name) {
+  tsg_grid_def g = tsg_default_grid();
+  g.nx = 3;
+  g.ny = 1;
+  g.gamma_link = 5;
+  g.fix_bottom = fix_bottom;
+  g.common = environment(water, 0);
+  tsg_model *m = NULL;
+  CHECK_OK(tsg_generate_grid(&g, &m, NULL, 0));
+  compare(name, m);
+  tsg_model_destroy(&m);
+}
+
 static void others(void) {
   tsg_model *m = NULL;
   tsg_icosahedron_def ic = tsg_default_icosahedron();
@@ -227,14 +241,7 @@ static void others(void) {
   CHECK(m && tsg_model_finalize(m) == TSG_OK && m->n_sdrag > 0);
   compare("tower in water, strings with a diameter", m);
   tsg_model_destroy(&m);
-  tsg_grid_def g = tsg_default_grid();
-  g.nx = 3;
-  g.ny = 1;
-  g.gamma_link = 5;
-  g.common = environment(1, 0);
-  CHECK_OK(tsg_generate_grid(&g, &m, NULL, 0));
-  compare("grid 3 x 1, free, in water", m);
-  tsg_model_destroy(&m);
+  grid(0, 1, "grid 3 x 1, free, in water");
 }
 
 /* Anchored bars (one end fixed in x, y, z, no other row): the paper's prism of Ex. 1, a
@@ -254,14 +261,7 @@ static void anchored(void) {
   CHECK_OK(tsg_generate_tower(&tw, &m, NULL, 0));
   compare("tower, bottom fixed, in water, ground", m);
   tsg_model_destroy(&m);
-  tsg_grid_def g = tsg_default_grid();
-  g.nx = 3;
-  g.ny = 1;
-  g.fix_bottom = 1;
-  g.common = environment(0, 0);
-  CHECK_OK(tsg_generate_grid(&g, &m, NULL, 0));
-  compare("grid 3 x 1, bottom fixed, in vacuum", m);
-  tsg_model_destroy(&m);
+  grid(1, 0, "grid 3 x 1, bottom fixed, in vacuum");
 }
 
 /* Where the lean pass does not apply (a class-2 tower's joints), tsgi_dyn_set_lean says so. */
