@@ -340,8 +340,8 @@ static tsg_status split_terms(tsgi_dyn *d) {
 }
 
 /* The fixed end of bar i if it is anchored (its only rows fix one end's three axes, and its
- * mass is the uniform bar's, whose end compliance has the closed inverse of anchored_solve),
- * else −1. */
+ * mass is the uniform bar's, whose end compliance has the closed inverse of
+ * tsgi_anchored_accel), else −1. */
 static int anchored_end(const tsgi_dyn *d, int i) {
   const int lo = d->bar_row_start[i], hi = d->bar_row_start[i + 1];
   if (d->general || d->fixed_bar[i] || hi - lo != 3) return -1;

@@ -322,7 +322,7 @@ void tsgi_fluid_bar_ex(const tsg_fluid_def *f, const double g[3], double t,
   }
   if (p_diss) *p_diss += pd;
   tsgi_fluid_coupling(f, in->omega, in->b, in->inv_l2, in->mA, vt, vn, fR, tauR);
-  if (f->buoyancy) v3_axpy(tsgi_fluid_coef_of(f, in->L, in->d).buoy, g, fR); /* ρ g V, up */
+  if (f->buoyancy) v3_axpy(tsgi_fluid_buoyancy_factor(f, in->L, in->d), g, fR); /* ρ g V, up */
   if (f->flow == TSG_FLOW_WAVE) wave_inertia(f, g, t, in, &whole_bar, fR, tauR);
 }
 

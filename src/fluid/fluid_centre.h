@@ -15,15 +15,20 @@ typedef struct {
   double drag, taylor, taylor_arg, torque, buoy;
 } tsgi_fluid_coef;
 
+/* −ρ V of a bar of length L and diameter d: its buoyancy is −ρ V g. */
+static inline double tsgi_fluid_buoyancy_factor(const tsg_fluid_def *f, double L, double d) {
+  const double volume = TSG_PI * 0.25 * d * d * L;
+  return -f->density * volume;
+}
+
 static inline tsgi_fluid_coef tsgi_fluid_coef_of(const tsg_fluid_def *f, double L, double d) {
   const double rho = f->density, mu = f->viscosity;
-  const double volume = TSG_PI * 0.25 * d * d * L;
   tsgi_fluid_coef c;
   c.drag = -f->c_pressure * 0.5 * rho * L * d;
   c.taylor = -2.7 * f->c_tangential * L;
   c.taylor_arg = rho * mu * d;
   c.torque = -f->c_pressure * rho * d * L * L * L;
-  c.buoy = -f->density * volume;
+  c.buoy = tsgi_fluid_buoyancy_factor(f, L, d);
   return c;
 }
 

@@ -74,14 +74,16 @@ int tsgi_event_roots(double t, N_Vector yv, double *g, void *data) {
     if (tsgi_sim_controller(s, t, s->n, s->nd, s->l0_root)) return -1;
     l0 = s->l0_root;
   }
-  for (int k = 0; k < m->ns && s->ev_strings_off; k++)
-    g[k] = 1.0; /* resting in a storm */
-  for (int k = 0; k < m->ns && !s->ev_strings_off; k++) {
+  for (int k = 0; k < m->ns; k++) {
+    if (s->ev_strings_off) { /* resting in a storm */
+      g[k] = 1.0;
+      continue;
+    }
     double sv[3];
     v3_sub(s->n + 3 * m->s_node[2 * k + 1], s->n + 3 * m->s_node[2 * k], sv);
     const double ext = v3_norm(sv) - l0[k];
     if (!s->ev_armed) { /* the side at the (re)start, times the dead band δ */
-      const double band = 1e-12 * fabs(l0[k]) > s->o.atol ? 1e-12 * fabs(l0[k]) : s->o.atol;
+      const double band = fmax(s->o.atol, 1e-12 * fabs(l0[k]));
       s->ev_side[k] = ext > 0 ? band : -band;
     }
     g[k] = ext + s->ev_side[k];
